@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.22)
+project(bfar VERSION 0.1.0 DESCRIPTION "Bounded false-alarm-rate radar detection and odometry"
+        LANGUAGES CXX)
+
+option(BFAR_BUILD_TESTS "Build the GoogleTest suites" ${PROJECT_IS_TOP_LEVEL})
+option(BFAR_BUILD_APPS "Build the bfar command line" ${PROJECT_IS_TOP_LEVEL})
+option(BFAR_WERROR "Treat compiler warnings as errors (CI)" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+include(GNUInstallDirs)
+include(cmake/bfar_helpers.cmake)
+
+# Headers live beside their sources and are included as "bfar/<folder>/x.hpp":
+# the build tree gets include/bfar/<folder> links to the source folders.
+set(BFAR_INCLUDE_ROOT ${CMAKE_BINARY_DIR}/include)
+file(MAKE_DIRECTORY ${BFAR_INCLUDE_ROOT}/bfar)
+foreach(folder kernels io apps)
+  if(NOT EXISTS ${BFAR_INCLUDE_ROOT}/bfar/${folder})
+    file(CREATE_LINK ${CMAKE_SOURCE_DIR}/${folder} ${BFAR_INCLUDE_ROOT}/bfar/${folder} SYMBOLIC)
+  endif()
+endforeach()
+
+add_subdirectory(kernels)
+add_subdirectory(io)
+if(BFAR_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+if(BFAR_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# find_package(bfar) after install.
+include(CMakePackageConfigHelpers)
+install(EXPORT bfarTargets NAMESPACE bfar:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bfar)
+configure_package_config_file(cmake/bfarConfig.cmake.in ${CMAKE_BINARY_DIR}/bfarConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bfar)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/bfarConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/bfarConfig.cmake ${CMAKE_BINARY_DIR}/bfarConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bfar)

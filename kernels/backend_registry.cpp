@@ -1,0 +1,64 @@
+#include <array>
+#include <cstdlib>
+#include <string>
+
+#include "bfar/kernels/error.hpp"
+#include "bfar/kernels/registry.hpp"
+
+namespace bfar {
+namespace {
+
+std::string list_of(std::span<const Backend* const> backends) {
+  std::string names;
+  for (const Backend* b : backends) {
+    if (!names.empty()) names += ", ";
+    names += std::string(b->name()) + (b->supported() ? "" : " (not supported here)");
+  }
+  return names;
+}
+
+}  // namespace
+
+const Backend& select_backend(std::string_view forced) {
+  if (!forced.empty()) {
+    try {
+      return find_backend(forced);
+    } catch (const BackendError& e) {
+      throw BackendError(std::string("BFAR_BACKEND: ") + e.what());
+    }
+  }
+  for (const Backend* b : compiled_backends())
+    if (b->supported()) return *b;
+  return scalar_backend();  // always supported, so the loop has already found it
+}
+
+std::span<const Backend* const> compiled_backends() {
+  // Best first. Faster backends are added here as they are compiled in.
+  static const std::array<const Backend*, 1> backends = {&scalar_backend()};
+  return backends;
+}
+
+const Backend& find_backend(std::string_view name) {
+  for (const Backend* b : compiled_backends()) {
+    if (b->name() != name) continue;
+    if (!b->supported())
+      throw BackendError("backend '" + std::string(name) +
+                         "' is compiled in but not supported on this machine; available: " +
+                         list_of(compiled_backends()));
+    return *b;
+  }
+  throw BackendError("unknown backend '" + std::string(name) +
+                     "'; compiled in: " + list_of(compiled_backends()));
+}
+
+const Backend& active_backend() {
+  // Resolved once; a failed resolution (bad BFAR_BACKEND) is re-thrown on
+  // every call rather than silently replaced by another backend.
+  static const Backend* const active = [] {
+    const char* forced = std::getenv("BFAR_BACKEND");
+    return &select_backend(forced == nullptr ? "" : forced);
+  }();
+  return *active;
+}
+
+}  // namespace bfar
