@@ -1,0 +1,285 @@
+#include "bfar/io/oxford_png.hpp"
+
+#include <png.h>
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <numbers>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "bfar/io/atomic_file.hpp"
+#include "bfar/kernels/error.hpp"
+
+namespace bfar::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr std::array<std::uint8_t, 8> kPngSignature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+// Signature (8), IHDR length and type (8), width and height (8), bit depth.
+constexpr std::size_t kIhdrBitDepthOffset = 24;
+// Enough for the chunks that precede the image data in any ordinary file.
+constexpr std::size_t kPngHeadBytes = std::size_t{64} * 1024;
+// Refuse absurd sizes from a corrupt header before allocating: a real scan is
+// 400 x 3779 bytes, this is over a thousand times more.
+constexpr std::uint64_t kMaxImageBytes = std::uint64_t{1} << 31;
+// A gAMA chunk stores the file gamma times 100000; sRGB's 1/2.2 is 45455.
+// libpng 1.6 leaves 8-bit samples alone only when the file gamma is within 5 %
+// of sRGB's (measured); accepting 2 % keeps a margin.
+constexpr std::uint32_t kSrgbGamma = 45455;
+constexpr std::uint32_t kGammaTolerance = kSrgbGamma / 50;
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+constexpr std::uint8_t kValidFlag = 255;
+
+[[noreturn]] void fail(const fs::path& path, std::string problem) {
+  throw IoError(path.string(), std::move(problem));
+}
+
+std::string number_text(double value) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
+void check_options(const OxfordReadOptions& options) {
+  if (!(options.resolution_m > 0.0) || !std::isfinite(options.resolution_m))
+    throw ConfigError("resolution_m", number_text(options.resolution_m),
+                      "must be positive and finite");
+  if (!std::isfinite(options.range_offset_m))
+    throw ConfigError("range_offset_m", number_text(options.range_offset_m), "must be finite");
+}
+
+std::uint32_t load_be32(const std::uint8_t* bytes) {
+  return (std::uint32_t{bytes[0]} << 24) | (std::uint32_t{bytes[1]} << 16) |
+         (std::uint32_t{bytes[2]} << 8) | std::uint32_t{bytes[3]};
+}
+
+// What the simplified API hides but would silently change the bytes: a bit
+// depth below 8 (it expands 1/2/4-bit samples to 0..255) and a gAMA chunk far
+// from sRGB (it gamma-corrects). Both are read from the chunks before IDAT.
+struct PngHeadFacts {
+  int bit_depth = 0;                     ///< 0 when the head is too short (libpng reports it)
+  std::optional<std::uint32_t> gamma;  ///< the gAMA value, if there is one
+};
+
+PngHeadFacts inspect_head(std::span<const std::uint8_t> head) {
+  PngHeadFacts facts;
+  if (head.size() > kIhdrBitDepthOffset && std::memcmp(head.data() + 12, "IHDR", 4) == 0)
+    facts.bit_depth = head[kIhdrBitDepthOffset];
+  // Each chunk: 4-byte big-endian length, 4-byte type, data, 4-byte CRC.
+  std::size_t pos = kPngSignature.size();
+  while (pos + 8 <= head.size()) {
+    const std::size_t length = load_be32(head.data() + pos);
+    const std::uint8_t* type = head.data() + pos + 4;
+    if (std::memcmp(type, "IDAT", 4) == 0 || std::memcmp(type, "IEND", 4) == 0) break;
+    if (std::memcmp(type, "gAMA", 4) == 0 && length == 4 && pos + 12 <= head.size())
+      facts.gamma = load_be32(head.data() + pos + 8);
+    pos += 12 + length;
+  }
+  return facts;
+}
+
+// "16-bit grayscale", "8-bit RGB", "8-bit palette-colour RGBA", ...
+std::string describe_format(png_uint_32 format, int bit_depth) {
+  if (bit_depth == 0) bit_depth = (format & PNG_FORMAT_FLAG_LINEAR) != 0 ? 16 : 8;
+  std::string kind;
+  if ((format & PNG_FORMAT_FLAG_COLOR) != 0)
+    kind = (format & PNG_FORMAT_FLAG_ALPHA) != 0 ? "RGBA" : "RGB";
+  else
+    kind = (format & PNG_FORMAT_FLAG_ALPHA) != 0 ? "grayscale with alpha" : "grayscale";
+  if ((format & PNG_FORMAT_FLAG_COLORMAP) != 0) kind = "palette-colour " + kind;
+  return std::to_string(bit_depth) + "-bit " + kind;
+}
+
+// Owns a png_image between begin_read and finish_read: png_image_free is a
+// no-op once libpng has released it (after finish_read or an error).
+class PngReader {
+ public:
+  explicit PngReader(const fs::path& path) : path_(path) {
+    image_.version = PNG_IMAGE_VERSION;
+    if (png_image_begin_read_from_file(&image_, path.c_str()) == 0) fail_decoding();
+  }
+  ~PngReader() { png_image_free(&image_); }
+  PngReader(const PngReader&) = delete;
+  PngReader& operator=(const PngReader&) = delete;
+
+  const png_image& image() const noexcept { return image_; }
+
+  /// Decodes into 8-bit gray, one byte per pixel, rows packed.
+  std::vector<std::uint8_t> read_gray8() {
+    image_.format = PNG_FORMAT_GRAY;
+    // Not PNG_IMAGE_SIZE, whose arithmetic is 32-bit.
+    std::vector<std::uint8_t> pixels(static_cast<std::size_t>(image_.width) * image_.height);
+    if (png_image_finish_read(&image_, nullptr, pixels.data(), 0, nullptr) == 0) fail_decoding();
+    return pixels;
+  }
+
+ private:
+  [[noreturn]] void fail_decoding() const {
+    fail(path_, std::string("cannot decode PNG (truncated or corrupt): ") + image_.message);
+  }
+
+  png_image image_{};
+  const fs::path& path_;
+};
+
+void check_pixel_format(const fs::path& path, const png_image& image, const PngHeadFacts& facts) {
+  const bool gray8 =
+      image.format == PNG_FORMAT_GRAY && (facts.bit_depth == 0 || facts.bit_depth == 8);
+  if (!gray8)
+    fail(path, "is " + describe_format(image.format, facts.bit_depth) +
+                   ", expected 8-bit grayscale (an Oxford radar scan)");
+  if (facts.gamma && (*facts.gamma + kGammaTolerance < kSrgbGamma ||
+                      *facts.gamma > kSrgbGamma + kGammaTolerance))
+    fail(path, "has gAMA " + number_text(*facts.gamma / 100000.0) +
+                   ": only PNGs without gAMA or with sRGB's 0.45455 are read, as libpng "
+                   "gamma-corrects other gammas and the radar bytes must stay unchanged");
+}
+
+void check_size(const fs::path& path, const png_image& image, const OxfordReadOptions& options) {
+  const std::size_t width = image.width, height = image.height;
+  if (width <= kOxfordMetadataColumns)
+    fail(path, "is " + std::to_string(width) + " pixels wide: too narrow for the " +
+                   std::to_string(kOxfordMetadataColumns) + " metadata columns");
+  const std::size_t bins = width - kOxfordMetadataColumns;
+  if (options.expected_bins && bins != *options.expected_bins)
+    fail(path, "has " + std::to_string(bins) + " bins, expected " +
+                   std::to_string(*options.expected_bins));
+  if (options.expected_azimuths && height != *options.expected_azimuths)
+    fail(path, "has " + std::to_string(height) + " azimuths, expected " +
+                   std::to_string(*options.expected_azimuths));
+  if (static_cast<std::uint64_t>(width) * height > kMaxImageBytes)
+    fail(path, "is " + std::to_string(width) + " x " + std::to_string(height) +
+                   " pixels: too large for a radar scan");
+}
+
+std::uint64_t load_le(const std::uint8_t* bytes, std::size_t count) {
+  std::uint64_t value = 0;
+  for (std::size_t i = count; i-- > 0;) value = (value << 8) | bytes[i];
+  return value;
+}
+
+void store_le(std::uint8_t* bytes, std::uint64_t value, std::size_t count) {
+  for (std::size_t i = 0; i < count; ++i) bytes[i] = static_cast<std::uint8_t>(value >> (8 * i));
+}
+
+ScanU8 decode_rows(const std::vector<std::uint8_t>& pixels, std::size_t width,
+                   std::size_t height, const OxfordReadOptions& options) {
+  ScanU8 scan;
+  scan.azimuths = height;
+  scan.bins = width - kOxfordMetadataColumns;
+  scan.data.resize(scan.azimuths * scan.bins);
+  scan.timestamps_us.resize(height);
+  scan.angles_rad.resize(height);
+  scan.valid.resize(height);
+  scan.resolution_m = options.resolution_m;
+  scan.range_offset_m = options.range_offset_m;
+  for (std::size_t a = 0; a < height; ++a) {
+    const std::uint8_t* row = pixels.data() + a * width;
+    // Two's complement conversion is defined in C++20.
+    scan.timestamps_us[a] = static_cast<std::int64_t>(load_le(row, 8));
+    const auto encoder = static_cast<double>(load_le(row + 8, 2));
+    // The SDK's expression, in its order: count / 5600 * 2 * pi.
+    scan.angles_rad[a] = encoder / kOxfordEncoderCounts * 2.0 * std::numbers::pi;
+    scan.valid[a] = row[10] == kValidFlag ? 1 : 0;
+    std::memcpy(scan.row(a), row + kOxfordMetadataColumns, scan.bins);
+  }
+  return scan;
+}
+
+// Nearest encoder count of an angle in any turn: reduce to [0, 2 pi) first
+// so llround never sees a huge value, then wrap a round-up to 5600 to 0.
+std::uint16_t encoder_count(double angle_rad) {
+  double turns = angle_rad / kTwoPi;
+  turns -= std::floor(turns);
+  const long long count = std::llround(turns * kOxfordEncoderCounts) % kOxfordEncoderCounts;
+  return static_cast<std::uint16_t>(count);
+}
+
+void check_writable(const ScanU8& scan) {
+  const auto sizes = [&](std::size_t size, const char* name) {
+    if (size != 0 && size != scan.azimuths)
+      throw InputError("write_oxford_png: scan." + std::string(name) + " has " +
+                       std::to_string(size) + " entries for " + std::to_string(scan.azimuths) +
+                       " azimuths");
+  };
+  if (scan.azimuths == 0 || scan.bins == 0)
+    throw InputError("write_oxford_png: a " + std::to_string(scan.azimuths) + " x " +
+                     std::to_string(scan.bins) +
+                     " scan cannot be written (needs at least one azimuth and one bin)");
+  if (scan.data.size() != scan.azimuths * scan.bins)
+    throw InputError("write_oxford_png: scan.data has " + std::to_string(scan.data.size()) +
+                     " values for " + std::to_string(scan.azimuths) + " x " +
+                     std::to_string(scan.bins));
+  sizes(scan.timestamps_us.size(), "timestamps_us");
+  sizes(scan.angles_rad.size(), "angles_rad");
+  sizes(scan.valid.size(), "valid");
+  for (std::size_t a = 0; a < scan.angles_rad.size(); ++a)
+    if (!std::isfinite(scan.angles_rad[a]))
+      throw InputError("write_oxford_png: scan.angles_rad[" + std::to_string(a) +
+                       "] is not finite");
+  // PNG dimensions are 31-bit.
+  constexpr std::size_t kPngMax = 0x7FFFFFFF;
+  if (scan.bins > kPngMax - kOxfordMetadataColumns || scan.azimuths > kPngMax)
+    throw InputError("write_oxford_png: a " + std::to_string(scan.azimuths) + " x " +
+                     std::to_string(scan.bins) + " scan is too large for a PNG");
+}
+
+std::vector<std::uint8_t> encode_rows(const ScanU8& scan) {
+  const std::size_t width = scan.bins + kOxfordMetadataColumns;
+  std::vector<std::uint8_t> pixels(scan.azimuths * width);
+  for (std::size_t a = 0; a < scan.azimuths; ++a) {
+    std::uint8_t* row = pixels.data() + a * width;
+    const std::int64_t timestamp = scan.timestamps_us.empty() ? 0 : scan.timestamps_us[a];
+    const double angle = scan.angles_rad.empty() ? evenly_spaced_angle(a, scan.azimuths)
+                                                 : scan.angles_rad[a];
+    const bool valid = scan.valid.empty() || scan.valid[a] != 0;
+    store_le(row, static_cast<std::uint64_t>(timestamp), 8);
+    store_le(row + 8, encoder_count(angle), 2);
+    row[10] = valid ? kValidFlag : 0;
+    std::memcpy(row + kOxfordMetadataColumns, scan.row(a), scan.bins);
+  }
+  return pixels;
+}
+
+}  // namespace
+
+ScanU8 read_oxford_png(const fs::path& path, const OxfordReadOptions& options) {
+  check_options(options);
+  // Check the signature ourselves: libpng's message for a non-PNG file is
+  // cryptic, and an empty file deserves its own.
+  const std::vector<std::uint8_t> head = read_file_bytes(path, kPngHeadBytes);
+  if (head.empty()) fail(path, "file is empty");
+  if (head.size() < kPngSignature.size() ||
+      std::memcmp(head.data(), kPngSignature.data(), kPngSignature.size()) != 0)
+    fail(path, "not a PNG file (no PNG signature)");
+
+  PngReader reader(path);
+  const png_image& image = reader.image();
+  check_pixel_format(path, image, inspect_head(head));
+  check_size(path, image, options);
+  const std::size_t width = image.width, height = image.height;
+  return decode_rows(reader.read_gray8(), width, height, options);
+}
+
+void write_oxford_png(const fs::path& path, const ScanU8& scan) {
+  check_writable(scan);
+  const std::vector<std::uint8_t> pixels = encode_rows(scan);
+  write_atomically(path, [&](const fs::path& temp) {
+    png_image image{};
+    image.version = PNG_IMAGE_VERSION;
+    image.width = static_cast<png_uint_32>(scan.bins + kOxfordMetadataColumns);
+    image.height = static_cast<png_uint_32>(scan.azimuths);
+    image.format = PNG_FORMAT_GRAY;
+    if (png_image_write_to_file(&image, temp.c_str(), 0, pixels.data(), 0, nullptr) == 0)
+      throw IoError(temp.string(), std::string("cannot write PNG: ") + image.message);
+  });
+}
+
+}  // namespace bfar::io
