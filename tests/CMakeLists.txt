@@ -1,0 +1,32 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# bfar_test(<name> SOURCES ... DEPS ...): one GoogleTest binary, registered
+# test by test with ctest.
+function(bfar_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest_main)
+  bfar_target_defaults(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT "BFAR_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
+endfunction()
+
+bfar_test(kernels_tests
+  SOURCES kernels/config_test.cpp kernels/window_test.cpp kernels/estimator_test.cpp
+          kernels/kstrongest_test.cpp kernels/registry_test.cpp kernels/backend_parity_test.cpp
+          kernels/domain_test.cpp
+  DEPS bfar::kernels)
+bfar_test(threshold_math_tests
+  SOURCES kernels/threshold_math_test.cpp kernels/monte_carlo_test.cpp
+  DEPS bfar::kernels)
+bfar_test(io_tests
+  SOURCES io/npy_test.cpp io/oxford_png_test.cpp io/scan_file_test.cpp
+  DEPS bfar::io)
+if(BFAR_BUILD_APPS)
+  # The command-line contract, run against the built binary.
+  find_package(nlohmann_json 3.10 REQUIRED)
+  bfar_test(cli_tests SOURCES apps/cli_test.cpp DEPS bfar::io nlohmann_json::nlohmann_json)
+  target_compile_definitions(cli_tests PRIVATE BFAR_EXE="$<TARGET_FILE:bfar>")
+  add_dependencies(cli_tests bfar)
+endif()

@@ -1,0 +1,237 @@
+// The `bfar` command-line contract (README, issue #2), run against the binary.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "bfar/io/npy.hpp"
+#include "bfar/io/oxford_png.hpp"
+#include "bfar/kernels/scan.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int status = -1;
+  std::string out, err;
+  nlohmann::json json() const { return nlohmann::json::parse(out); }
+  int err_lines() const {
+    int n = 0;
+    for (char c : err) n += c == '\n';
+    return n;
+  }
+};
+
+fs::path scratch(const std::string& name) {
+  const char* root = std::getenv("BFAR_TEST_TMP");
+  fs::path dir = fs::path(root ? root : fs::temp_directory_path().string()) / ("cli-" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Runs `bfar ARGS` with optional environment assignments in front.
+Result bfar(const std::string& args, const std::string& env = "") {
+  const fs::path err = fs::temp_directory_path() / ("bfar-cli-err-" + std::to_string(::getpid()));
+  const std::string command = env + " " + BFAR_EXE + " " + args + " 2>" + err.string();
+  Result r;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  char buffer[4096];
+  std::size_t n;
+  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) r.out.append(buffer, n);
+  const int status = ::pclose(pipe);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = slurp(err);
+  fs::remove(err);
+  return r;
+}
+
+bfar::ScanU8 test_scan() {
+  bfar::ScanU8 scan = bfar::ScanU8::zeros(8, 300);
+  for (std::size_t a = 0; a < scan.azimuths; ++a)
+    for (std::size_t i = 0; i < scan.bins; ++i)
+      scan.at(a, i) = static_cast<std::uint8_t>((i * 37 + a * 11) % 29 + (i % 50 == 0 ? 120 : 0));
+  for (std::size_t a = 0; a < scan.azimuths; ++a) scan.timestamps_us[a] = 1000 + 250 * a;
+  return scan;
+}
+
+TEST(Cli, Version) {
+  const Result r = bfar("--version");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_EQ(r.out.rfind("bfar 0.", 0), 0u) << r.out;
+}
+
+TEST(Cli, BackendsJson) {
+  const Result r = bfar("backends --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = r.json();
+  EXPECT_EQ(j["compiled"].back()["name"], "scalar");
+  EXPECT_TRUE(j["compiled"].back()["supported"].get<bool>());
+  EXPECT_FALSE(j["active"].get<std::string>().empty());
+  EXPECT_EQ(bfar("backends --json", "BFAR_BACKEND=scalar").json()["active"], "scalar");
+}
+
+TEST(Cli, UnknownForcedBackendIsAnError) {
+  const Result r = bfar("backends", "BFAR_BACKEND=warp-drive");
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(r.err_lines(), 1) << r.err;
+  EXPECT_NE(r.err.find("BFAR_BACKEND: unknown backend 'warp-drive'"), std::string::npos) << r.err;
+}
+
+TEST(Cli, PfaReproducesThePapersColumn) {
+  // The paper's Pfa_ub for a = 1 is 9.5e-7 = 2^-20: sum convention, 10 cells per side.
+  const Result r = bfar("pfa --estimator ca --train 10 --guard 2 --scale 1 --convention sum --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = r.json();
+  EXPECT_EQ(j["n"], 20);
+  EXPECT_NEAR(j["pfa_ub"].get<double>(), std::pow(2.0, -20), 1e-18);
+  EXPECT_DOUBLE_EQ(j["scale"].get<double>(), 1.0);
+  EXPECT_FALSE(j.contains("pfa"));
+}
+
+TEST(Cli, PfaSolvesForTheScaleAndAddsTheOffset) {
+  const Result r = bfar("pfa --estimator os --train 20 --guard 2 --rank 30 --pfa-ub 1e-4 "
+                        "--offset 3 --noise-power 2 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = r.json();
+  EXPECT_EQ(j["n"], 40);
+  EXPECT_NEAR(j["pfa_ub"].get<double>(), 1e-4, 1e-12);
+  EXPECT_NEAR(j["pfa"].get<double>(), 1e-4 * std::exp(-1.5), 1e-12);
+  EXPECT_GT(j["scale"].get<double>(), 0.0);
+}
+
+TEST(Cli, PfaErrorsNameTheOption) {
+  Result r = bfar("pfa --train 0 --scale 1");
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(r.err_lines(), 1) << r.err;
+  EXPECT_NE(r.err.find("--train = 0"), std::string::npos) << r.err;
+  r = bfar("pfa --train 10");  // neither --scale nor --pfa-ub
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(r.err_lines(), 1) << r.err;
+  r = bfar("pfa --train 10 --scale 1 --pfa-ub 0.1");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("excludes"), std::string::npos) << r.err;
+  r = bfar("pfa --train 10 --pfa-ub 2");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("--pfa-ub"), std::string::npos) << r.err;
+}
+
+TEST(Cli, DetectWritesMaskPointsAndThreshold) {
+  const fs::path dir = scratch("detect");
+  const bfar::ScanU8 scan = test_scan();
+  bfar::io::write_npy(dir / "scan.npy", scan.data.data(), scan.azimuths, scan.bins);
+  const Result r = bfar("detect " + (dir / "scan.npy").string() +
+                        " --estimator go --train 8 --guard 1 --scale 1.5 --offset 10 "
+                        "--out-mask " + (dir / "mask.npy").string() + " --out-points " +
+                        (dir / "points.csv").string() + " --out-threshold " +
+                        (dir / "thr.npy").string() + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = r.json();
+  EXPECT_EQ(j["azimuths"], 8);
+  EXPECT_EQ(j["bins"], 300);
+  EXPECT_FALSE(j["backend"].get<std::string>().empty());
+  const auto detections = j["detections"].get<std::size_t>();
+  EXPECT_GT(detections, 0u);
+
+  const bfar::io::NpyArray mask = bfar::io::read_npy(dir / "mask.npy");
+  ASSERT_EQ(mask.dtype, bfar::io::NpyDType::u8);
+  EXPECT_EQ(mask.rows, 8u);
+  EXPECT_EQ(mask.cols, 300u);
+  std::size_t ones = 0;
+  for (auto v : mask.u8) {
+    EXPECT_LE(v, 1);
+    ones += v;
+  }
+  EXPECT_EQ(ones, detections);
+  const bfar::io::NpyArray thr = bfar::io::read_npy(dir / "thr.npy");
+  EXPECT_EQ(thr.dtype, bfar::io::NpyDType::f32);
+  const std::string csv = slurp(dir / "points.csv");
+  EXPECT_EQ(csv.rfind("azimuth,bin,value,range_m,angle_rad\n", 0), 0u);
+  EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), detections + 1);
+}
+
+TEST(Cli, DetectReadsOxfordPngAndKStrongest) {
+  const fs::path dir = scratch("oxford");
+  bfar::ScanU8 scan = test_scan();
+  bfar::io::write_oxford_png(dir / "1547131046353776.png", scan);
+  const Result r = bfar("detect " + (dir / "1547131046353776.png").string() +
+                        " --detector kstrongest --k 3 --zmin 0 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.json()["detections"], 8 * 3);
+  EXPECT_EQ(r.json()["dtype"], "uint8");
+}
+
+TEST(Cli, FailuresLeaveNoOutputAndOneLine) {
+  const fs::path dir = scratch("failures");
+  const bfar::ScanU8 scan = test_scan();
+  bfar::io::write_npy(dir / "scan.npy", scan.data.data(), scan.azimuths, scan.bins);
+  const std::string mask = (dir / "mask.npy").string();
+
+  Result r = bfar("detect " + (dir / "missing.npy").string() + " --out-mask " + mask);
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(r.err_lines(), 1) << r.err;
+  EXPECT_NE(r.err.find("missing.npy"), std::string::npos) << r.err;
+
+  r = bfar("detect " + (dir / "scan.npy").string() + " --train -2 --out-mask " + mask);
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("--train = -2"), std::string::npos) << r.err;
+
+  r = bfar("detect " + (dir / "scan.npy").string() + " --detector cfar --offset 4 --out-mask " +
+           mask);
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("--offset = 4"), std::string::npos) << r.err;
+
+  std::ofstream(dir / "corrupt.npy") << "\x93NUMPY not really";
+  r = bfar("detect " + (dir / "corrupt.npy").string() + " --out-mask " + mask);
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(r.err_lines(), 1) << r.err;
+  EXPECT_NE(r.err.find("corrupt.npy"), std::string::npos) << r.err;
+
+  r = bfar("detect " + (dir / "scan.npy").string() + " --domain decibel");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("--domain = decibel"), std::string::npos) << r.err;
+
+  EXPECT_FALSE(fs::exists(mask));
+  for (const auto& entry : fs::directory_iterator(dir))  // no temporaries either
+    EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << entry.path();
+}
+
+TEST(Cli, DemoMeasuredFalseAlarmsMatchThePrediction) {
+  const Result r = bfar("demo --json --repeats 1");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = r.json();
+  ASSERT_EQ(j["detectors"].size(), 4u);
+  for (const auto& row : j["detectors"]) {
+    if (row["pfa_predicted"].is_null()) continue;
+    const double p = row["pfa_predicted"].get<double>();
+    const double cells = row["noise_cells"].get<double>();
+    const double sigma = std::sqrt(p * (1 - p) / cells);
+    EXPECT_NEAR(row["pfa_measured"].get<double>(), p, 5 * sigma + 1e-7) << row["name"];
+    const double pd = row["pd_predicted"].get<double>();
+    const double targets = row["targets"].get<double>();
+    EXPECT_NEAR(row["pd_measured"].get<double>(), pd, 5 * std::sqrt(pd * (1 - pd) / targets))
+        << row["name"];
+  }
+  // BFAR's false alarms stay below its bound; k-strongest keeps at most k per azimuth.
+  EXPECT_LT(j["detectors"][0]["pfa_measured"].get<double>(), 1e-2);
+  EXPECT_LE(j["detectors"][3]["detections"].get<int>(), 12 * 400);
+}
+
+}  // namespace

@@ -1,0 +1,51 @@
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "bfar/kernels/error.hpp"
+#include "bfar/kernels/registry.hpp"
+
+namespace bfar {
+namespace {
+
+TEST(Registry, ScalarIsCompiledSupportedAndLast) {
+  const auto backends = compiled_backends();
+  ASSERT_FALSE(backends.empty());
+  EXPECT_EQ(backends.back()->name(), "scalar");
+  EXPECT_TRUE(scalar_backend().supported());
+  EXPECT_EQ(&find_backend("scalar"), &scalar_backend());
+}
+
+TEST(Registry, UnknownBackendIsAClearError) {
+  try {
+    find_backend("cuda");
+    FAIL();
+  } catch (const BackendError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("unknown backend 'cuda'"), std::string::npos) << what;
+    EXPECT_NE(what.find("scalar"), std::string::npos) << what;
+  }
+}
+
+TEST(Registry, SelectionHonoursAForcedNameAndNeverFallsBack) {
+  EXPECT_EQ(&select_backend("scalar"), &scalar_backend());
+  const Backend* best = nullptr;
+  for (const Backend* b : compiled_backends())
+    if (best == nullptr && b->supported()) best = b;
+  EXPECT_EQ(&select_backend(""), best);
+  try {
+    select_backend("avx9000");
+    FAIL();
+  } catch (const BackendError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("BFAR_BACKEND: unknown backend 'avx9000'", 0), 0u)
+        << e.what();
+  }
+}
+
+TEST(Registry, ActiveBackendIsSupported) {
+  EXPECT_TRUE(active_backend().supported());
+  EXPECT_EQ(&active_backend(), &active_backend());
+}
+
+}  // namespace
+}  // namespace bfar
