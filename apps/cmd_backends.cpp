@@ -1,0 +1,37 @@
+// bfar backends [--json]: what is compiled in, what this machine supports,
+// and which backend is active (BFAR_BACKEND or the best supported).
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "bfar/apps/commands.hpp"
+#include "bfar/kernels/registry.hpp"
+
+namespace bfar::cli {
+
+void add_backends_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("backends", "List the compiled, supported and active backends");
+  auto json = std::make_shared<bool>(false);
+  cmd->add_flag("--json", *json, "Print JSON");
+  cmd->callback([json] {
+    const Backend& active = active_backend();
+    if (*json) {
+      nlohmann::json out{{"compiled", nlohmann::json::array()},
+                         {"supported", nlohmann::json::array()},
+                         {"active", std::string(active.name())}};
+      for (const Backend* b : compiled_backends()) {
+        out["compiled"].push_back({{"name", std::string(b->name())},
+                                   {"description", b->describe()},
+                                   {"supported", b->supported()}});
+        if (b->supported()) out["supported"].push_back(std::string(b->name()));
+      }
+      std::cout << out.dump(2) << "\n";
+      return;
+    }
+    for (const Backend* b : compiled_backends())
+      std::cout << (b == &active ? "* " : "  ") << b->name()
+                << (b->supported() ? "" : " (not supported here)") << "  " << b->describe() << "\n";
+  });
+}
+
+}  // namespace bfar::cli

@@ -1,0 +1,44 @@
+// Detector options shared by every subcommand that runs a detector.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bfar/kernels/detector_config.hpp"
+
+namespace bfar::cli {
+
+struct DetectorOptions {
+  std::string detector = "bfar";
+  std::string estimator = "ca";
+  std::string domain = "raw";
+  int train = 20;
+  int guard = 2;
+  std::optional<int> min_train;
+  std::optional<int> rank;
+  std::vector<int> trim;  ///< LO HI
+  std::optional<double> scale;
+  std::optional<double> pfa_ub;
+  double offset = 0.0;
+  int k = 12;
+  double z_min = 55.0;
+  double min_range = 0.0;
+  std::optional<double> max_range;
+};
+
+/// Adds --detector, --estimator, --train, --guard, --min-train, --rank,
+/// --trim, --scale | --pfa-ub, --offset, --domain, --k, --zmin,
+/// --min-range, --max-range to `cmd`, bound to `options`.
+void add_detector_options(CLI::App& cmd, DetectorOptions& options);
+
+/// The validated config. --pfa-ub P sets the scale a with pfa_ub(a) = P for
+/// the full window (mean convention); for cfar that is the Pfa. Throws
+/// ConfigError naming the command-line option.
+DetectorConfig to_config(const DetectorOptions& options);
+
+/// The option that sets DetectorConfig field `field` ("train" -> "--train").
+std::string option_for_field(const std::string& field);
+
+}  // namespace bfar::cli
