@@ -86,6 +86,9 @@ TEST_P(MonteCarlo, DetectorMatchesTheFormula) {
   }
 
   const double measured = detection_rate(c, 12345);
+  RecordProperty("predicted", std::to_string(p));
+  RecordProperty("measured", std::to_string(measured));
+  RecordProperty("tolerance", std::to_string(tolerance));
   EXPECT_NEAR(measured, p, tolerance) << c.name << " (" << describe(c.config) << "), cells "
                                       << cells.left << "+" << cells.right;
 }
