@@ -40,7 +40,7 @@ inline std::vector<std::uint8_t> naive_mask(const ScanViewU8& scan, const Detect
                               std::size_t hi) {
           std::uint64_t sum = 0;
           for (std::size_t j = lo; j < hi; ++j) sum += t.fixed[cells[j]];
-          return static_cast<double>(sum) * t.unit / static_cast<double>(hi - lo);
+          return static_cast<double>(sum) * (t.unit / static_cast<double>(hi - lo));
         };
         std::vector<std::uint8_t> all = left;
         all.insert(all.end(), right.begin(), right.end());
