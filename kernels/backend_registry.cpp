@@ -5,6 +5,10 @@
 #include "bfar/kernels/error.hpp"
 #include "bfar/kernels/registry.hpp"
 
+#if BFAR_HAVE_SIMD
+#include "bfar/cpu/simd_backends.hpp"
+#endif
+
 namespace bfar {
 namespace {
 
@@ -33,8 +37,14 @@ const Backend& select_backend(std::string_view forced) {
 }
 
 std::span<const Backend* const> compiled_backends() {
-  // Best first. Faster backends are added here as they are compiled in.
-  static const std::array<const Backend*, 1> backends = {&scalar_backend()};
+  // Best first.
+  static const auto backends = std::to_array<const Backend*>({
+#if BFAR_HAVE_SIMD
+      &cpu::avx512_backend(),
+      &cpu::avx2_backend(),
+#endif
+      &scalar_backend(),
+  });
   return backends;
 }
 

@@ -7,7 +7,7 @@
 //
 // The fixed expressions (DESIGN.md §3), with contraction forbidden:
 //   uint8   Z = double(S) * c_m,  c_m = 2^-frac_bits / m   (S: exact integer sum of m cells)
-//   float   Z = (sum of the mapped cells in double, left to right) / m
+//   float   Z = (sum of the mapped cells in double, left to right) * (1 / m)
 //   bfar    T = a * Z + b;   cfar  T = a * Z;   fixed  T = b;   detection: v > T
 // T is nondecreasing in S (IEEE rounding is monotone and a >= 0), which the
 // table-driven kernels rely on.
@@ -79,6 +79,38 @@ class RowU8 {
   const std::uint8_t* row_ = nullptr;
 };
 
+// A uint8 row without prefix sums: window sums are summed directly, giving
+// the same exact integers as RowU8. For backends that evaluate only a few
+// cells of a row with the reference arithmetic (the range ends).
+class RowU8Direct {
+ public:
+  RowU8Direct(const DomainTable& table, const std::uint8_t* row) : t_(table), row_(row) {}
+  double value(std::size_t i) const { return t_.value[row_[i]]; }
+  double mean(std::size_t b1, std::size_t e1, std::size_t b2, std::size_t e2) const {
+    std::uint64_t sum = 0;
+    for (std::size_t i = b1; i < e1; ++i) sum += t_.fixed[row_[i]];
+    for (std::size_t i = b2; i < e2; ++i) sum += t_.fixed[row_[i]];
+    return static_cast<double>(sum) * mean_factor(t_, (e1 - b1) + (e2 - b2));
+  }
+  double sorted_mean(const std::vector<std::uint8_t>& sorted, std::size_t lo, std::size_t hi) const {
+    std::uint64_t sum = 0;
+    for (std::size_t j = lo; j < hi; ++j) sum += t_.fixed[sorted[j]];
+    return static_cast<double>(sum) * mean_factor(t_, hi - lo);
+  }
+  double sorted_value(const std::vector<std::uint8_t>& sorted, std::size_t j) const {
+    return t_.value[sorted[j]];
+  }
+  void gather(const WindowRanges& w, std::vector<std::uint8_t>& out) const {
+    out.clear();
+    out.insert(out.end(), row_ + w.left_begin, row_ + w.left_end);
+    out.insert(out.end(), row_ + w.right_begin, row_ + w.right_end);
+  }
+
+ private:
+  const DomainTable& t_;
+  const std::uint8_t* row_;
+};
+
 // One row of a float scan, mapped to the domain in double. Window sums are
 // direct double sums (left to right): float prefix sums lose digits over
 // 3768 bins, and the power domain spans 10^12, too much even for double
@@ -99,12 +131,12 @@ class RowF32 {
     double sum = 0.0;
     for (std::size_t i = b1; i < e1; ++i) sum += mapped_[i];
     for (std::size_t i = b2; i < e2; ++i) sum += mapped_[i];
-    return sum / static_cast<double>((e1 - b1) + (e2 - b2));
+    return sum * (1.0 / static_cast<double>((e1 - b1) + (e2 - b2)));
   }
   double sorted_mean(const std::vector<double>& sorted, std::size_t lo, std::size_t hi) const {
     double sum = 0.0;
     for (std::size_t j = lo; j < hi; ++j) sum += sorted[j];
-    return sum / static_cast<double>(hi - lo);
+    return sum * (1.0 / static_cast<double>(hi - lo));
   }
   double sorted_value(const std::vector<double>& sorted, std::size_t j) const { return sorted[j]; }
   void gather(const WindowRanges& w, std::vector<double>& out) const {

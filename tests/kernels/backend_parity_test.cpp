@@ -3,11 +3,13 @@
 // per-cell implementation. uint8 masks must be bit-identical.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <random>
 #include <string>
 
 #include "bfar/kernels/detector.hpp"
+#include "bfar/kernels/domain.hpp"
 #include "bfar/kernels/registry.hpp"
 #include "naive_reference.hpp"
 #include "test_scans.hpp"
@@ -74,26 +76,102 @@ TEST(ScalarOracle, AgreesWithTheNaiveImplementation) {
 
 class BackendParity : public ::testing::TestWithParam<std::string> {};
 
-TEST_P(BackendParity, Uint8MasksAreBitIdenticalToTheOracle) {
-  std::mt19937_64 rng(77);
+// Backends may take another path when maps are requested: test both.
+void expect_uint8_parity(const std::string& backend_name, const OutputRequest& request,
+                         std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
   for (int trial = 0; trial < 400; ++trial) {
     const DetectorConfig c = random_config(rng);
-    ScanU8 scan = random_scan(rng, static_cast<std::uint64_t>(trial) + 1000);
+    ScanU8 scan = random_scan(rng, static_cast<std::uint64_t>(trial) + seed);
     if (scan.azimuths > 1 && trial % 7 == 0) scan.valid[0] = 0;
     const OutputRequest all{true, true, true};
     Detector oracle(c, scalar_backend(), all);
-    Detector backend(c, GetParam(), all);
+    Detector backend(c, backend_name, request);
     Detections expected, actual;
     oracle.detect(scan.view(), expected);
     backend.detect(scan.view(), actual);
     const std::string where = "trial " + std::to_string(trial) + ": " + describe(c);
-    ASSERT_EQ(actual.mask, expected.mask) << where;
+    if (request.mask) {
+      ASSERT_EQ(actual.mask, expected.mask) << where;
+    }
     ASSERT_EQ(actual.points, expected.points) << where;
     // Maps compare as bit patterns (NaN where untested).
-    ASSERT_EQ(0, std::memcmp(actual.threshold.data(), expected.threshold.data(),
-                             expected.threshold.size() * sizeof(float)))
-        << where;
+    if (request.threshold) {
+      ASSERT_EQ(0, std::memcmp(actual.threshold.data(), expected.threshold.data(),
+                               expected.threshold.size() * sizeof(float)))
+          << where;
+    }
+    if (request.noise) {
+      ASSERT_EQ(0, std::memcmp(actual.noise.data(), expected.noise.data(),
+                               expected.noise.size() * sizeof(float)))
+          << where;
+    }
   }
+}
+
+TEST_P(BackendParity, Uint8MasksAreBitIdenticalToTheOracle) {
+  expect_uint8_parity(GetParam(), OutputRequest{true, false, false}, 77);
+}
+
+TEST_P(BackendParity, Uint8PointsAreIdenticalWithoutAMask) {
+  expect_uint8_parity(GetParam(), OutputRequest{false, false, false}, 78);
+}
+
+TEST_P(BackendParity, Uint8MapsAreBitIdenticalToTheOracle) {
+  expect_uint8_parity(GetParam(), OutputRequest{true, true, true}, 79);
+}
+
+TEST_P(BackendParity, FullSizeScansForEveryEstimator) {
+  // Oxford-size scans through the vector paths, every estimator and domain.
+  const ScanU8 scan = test::navtech_like(40, 3768, 5);
+  for (auto estimator : {EstimatorKind::ca, EstimatorKind::go, EstimatorKind::so,
+                         EstimatorKind::os, EstimatorKind::tm})
+    for (auto domain : {Domain::raw, Domain::amplitude, Domain::power}) {
+      DetectorConfig c;
+      c.estimator = estimator;
+      c.domain = domain;
+      c.trim_hi = 4;
+      c.scale = domain == Domain::raw ? 1.2 : 3.0;
+      c.offset = domain == Domain::raw ? 8.0 : 2.0;
+      Detector oracle(c, scalar_backend(), OutputRequest{true, false, false});
+      Detector backend(c, GetParam(), OutputRequest{true, false, false});
+      Detections expected, actual;
+      oracle.detect(scan.view(), expected);
+      backend.detect(scan.view(), actual);
+      ASSERT_GT(expected.count(), 0u) << describe(c);
+      ASSERT_EQ(actual.mask, expected.mask) << describe(c);
+    }
+}
+
+// float32: a cell may differ from the oracle only if its value lies within
+// a relative 1e-9 of the oracle's threshold (the vector path sums in the same
+// order, so today there are none); differences are counted.
+TEST_P(BackendParity, Float32DiffersOnlyAtTheThreshold) {
+  std::mt19937_64 rng(99);
+  std::size_t cells = 0, differing = 0;
+  for (int trial = 0; trial < 250; ++trial) {
+    const DetectorConfig c = random_config(rng);
+    const ScanU8 base = random_scan(rng, static_cast<std::uint64_t>(trial) + 5000);
+    ScanF32 scan = ScanF32::zeros(base.azimuths, base.bins);
+    std::uniform_real_distribution<float> jitter(-0.5f, 0.5f);
+    for (std::size_t i = 0; i < base.data.size(); ++i)
+      scan.data[i] = static_cast<float>(base.data[i]) + (trial % 2 ? jitter(rng) : 0.0f);
+    Detector oracle(c, scalar_backend(), OutputRequest{true, true, false});
+    Detector backend(c, GetParam(), OutputRequest{true, false, false});
+    Detections expected, actual;
+    oracle.detect(scan.view(), expected);
+    backend.detect(scan.view(), actual);
+    for (std::size_t i = 0; i < expected.mask.size(); ++i) {
+      ++cells;
+      if (actual.mask[i] == expected.mask[i]) continue;
+      ++differing;
+      const double v = to_domain(scan.data[i], c.domain);
+      const double t = expected.threshold[i];
+      ASSERT_LE(std::abs(v - t), 1e-9 * std::max(std::abs(t), 1e-30))
+          << "trial " << trial << ": " << describe(c) << " cell " << i;
+    }
+  }
+  EXPECT_LE(differing, cells / 1000000 + 1) << differing << " of " << cells << " cells differ";
 }
 
 std::vector<std::string> supported_backend_names() {

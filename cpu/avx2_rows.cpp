@@ -1,0 +1,206 @@
+// AVX2 row primitives. Compiled for that target only (the pragma below),
+// on plain pointers, nothing templated from the standard library.
+#include <immintrin.h>
+
+#include "bfar/cpu/row_ops.hpp"
+
+#pragma GCC push_options
+#pragma GCC target("avx2,bmi2")
+
+namespace bfar::cpu {
+namespace {
+
+// Inclusive scan of 16 uint16 lanes: in-lane log steps, then the low
+// 128-bit lane's total added to the high lane.
+inline __m256i scan_u16(__m256i v) {
+  v = _mm256_add_epi16(v, _mm256_slli_si256(v, 2));
+  v = _mm256_add_epi16(v, _mm256_slli_si256(v, 4));
+  v = _mm256_add_epi16(v, _mm256_slli_si256(v, 8));
+  const __m256i word7 = _mm256_set1_epi16(0x0F0E);  // bytes 14, 15 of each lane
+  const __m256i low_total = _mm256_shuffle_epi8(_mm256_permute2x128_si256(v, v, 0x08), word7);
+  return _mm256_add_epi16(v, low_total);
+}
+
+inline __m256i broadcast_last_u16(__m256i v) {
+  const __m256i word3 = _mm256_set1_epi16(0x0706);  // bytes 6, 7 of the qword
+  return _mm256_shuffle_epi8(_mm256_permute4x64_epi64(v, 0xFF), word3);
+}
+
+void prefix_u16(const std::uint8_t* x, std::size_t n, std::uint16_t* p) {
+  p[0] = 0;
+  __m256i carry = _mm256_setzero_si256();
+  std::size_t i = 0;
+  for (; i + 16 <= n; i += 16) {
+    const __m256i v =
+        _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(x + i)));
+    const __m256i s = _mm256_add_epi16(scan_u16(v), carry);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(p + i + 1), s);
+    carry = broadcast_last_u16(s);
+  }
+  for (; i < n; ++i) p[i + 1] = static_cast<std::uint16_t>(p[i] + x[i]);
+}
+
+inline __m256i load16(const std::uint16_t* p) {
+  return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
+}
+inline __m256i load8(const std::uint8_t* x) {
+  return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(x));
+}
+
+// count - (x_j <= level ? -1 : 0), with x_j <= level  <=>  min(x_j, level) == x_j.
+inline __m256i tally(__m256i count, __m256i xj, __m256i level) {
+  return _mm256_sub_epi8(count, _mm256_cmpeq_epi8(_mm256_min_epu8(xj, level), xj));
+}
+
+// Four 0/1 bytes from the low four bits of `bits`.
+inline std::uint32_t spread4(unsigned bits) {
+  return static_cast<std::uint32_t>(_pdep_u32(bits, 0x01010101u));
+}
+
+// Four cells: v(x) > a * (double(U) * inv) + b, the reference expression
+// (the raw domain: v(x) = x), as four bits.
+inline unsigned test4(__m128i u32, __m128i x32, __m256d inv, __m256d a, __m256d b) {
+  const __m256d z = _mm256_mul_pd(_mm256_cvtepi32_pd(u32), inv);
+  const __m256d threshold = _mm256_add_pd(_mm256_mul_pd(a, z), b);
+  return static_cast<unsigned>(
+      _mm256_movemask_pd(_mm256_cmp_pd(_mm256_cvtepi32_pd(x32), threshold, _CMP_GT_OQ)));
+}
+
+template <WindowStat Stat>
+std::size_t limit_test(const std::uint8_t* x, const std::uint16_t* p, std::size_t lo,
+                       std::size_t hi, int train, int guard, const LimitTest& test,
+                       std::uint8_t* mask) {
+  const std::size_t t = static_cast<std::size_t>(train), g = static_cast<std::size_t>(guard);
+  const __m256d inv = _mm256_set1_pd(test.inv_cells), a = _mm256_set1_pd(test.a),
+                b = _mm256_set1_pd(test.b);
+  std::size_t i = lo;
+  for (; i + 16 <= hi; i += 16) {
+    const __m256i left = _mm256_sub_epi16(load16(p + i - g), load16(p + i - g - t));
+    const __m256i right = _mm256_sub_epi16(load16(p + i + g + t + 1), load16(p + i + g + 1));
+    __m256i u;
+    if constexpr (Stat == WindowStat::sum) u = _mm256_add_epi16(left, right);
+    else if constexpr (Stat == WindowStat::max_side) u = _mm256_max_epu16(left, right);
+    else u = _mm256_min_epu16(left, right);
+    const __m256i u_lo = _mm256_cvtepu16_epi32(_mm256_castsi256_si128(u));
+    const __m256i u_hi = _mm256_cvtepu16_epi32(_mm256_extracti128_si256(u, 1));
+    const __m128i cut = _mm_loadu_si128(reinterpret_cast<const __m128i*>(x + i));
+    const __m256i x_lo = _mm256_cvtepu8_epi32(cut);
+    const __m256i x_hi = _mm256_cvtepu8_epi32(_mm_srli_si128(cut, 8));
+    const unsigned bits =
+        test4(_mm256_castsi256_si128(u_lo), _mm256_castsi256_si128(x_lo), inv, a, b) |
+        test4(_mm256_extracti128_si256(u_lo, 1), _mm256_extracti128_si256(x_lo, 1), inv, a, b) << 4 |
+        test4(_mm256_castsi256_si128(u_hi), _mm256_castsi256_si128(x_hi), inv, a, b) << 8 |
+        test4(_mm256_extracti128_si256(u_hi, 1), _mm256_extracti128_si256(x_hi, 1), inv, a, b) << 12;
+    const std::uint64_t low = _pdep_u64(bits & 0xFFu, 0x0101010101010101ull);
+    const std::uint64_t high = _pdep_u64(bits >> 8, 0x0101010101010101ull);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(mask + i),
+                     _mm_set_epi64x(static_cast<long long>(high), static_cast<long long>(low)));
+  }
+  return i;
+}
+
+std::size_t limit_test_u16(const std::uint8_t* x, const std::uint16_t* p, std::size_t lo,
+                           std::size_t hi, int train, int guard, WindowStat stat,
+                           const LimitTest& test, std::uint8_t* mask) {
+  switch (stat) {
+    case WindowStat::max_side:
+      return limit_test<WindowStat::max_side>(x, p, lo, hi, train, guard, test, mask);
+    case WindowStat::min_side:
+      return limit_test<WindowStat::min_side>(x, p, lo, hi, train, guard, test, mask);
+    case WindowStat::sum: break;
+  }
+  return limit_test<WindowStat::sum>(x, p, lo, hi, train, guard, test, mask);
+}
+
+// q[x] for 32 byte lanes: sixteen in-lane 16-entry shuffles, one per high nibble.
+struct Q256 {
+  __m256i t[16];
+  explicit Q256(const std::uint8_t* q) {
+    for (int h = 0; h < 16; ++h)
+      t[h] = _mm256_broadcastsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(q + 16 * h)));
+  }
+  __m256i operator()(__m256i x) const {
+    const __m256i nibble = _mm256_set1_epi8(0x0F);
+    const __m256i low = _mm256_and_si256(x, nibble);
+    const __m256i high = _mm256_and_si256(_mm256_srli_epi16(x, 4), nibble);
+    __m256i r = _mm256_setzero_si256();
+    for (int h = 0; h < 16; ++h)
+      r = _mm256_blendv_epi8(r, _mm256_shuffle_epi8(t[h], low),
+                             _mm256_cmpeq_epi8(high, _mm256_set1_epi8(static_cast<char>(h))));
+    return r;
+  }
+};
+
+std::size_t rank_test_u8(const std::uint8_t* x, std::size_t lo, std::size_t hi, int train,
+                         int guard, int rank, const std::uint8_t* q, int never_max,
+                         std::uint8_t* mask) {
+  const Q256 lookup(q);
+  const std::size_t t = static_cast<std::size_t>(train), g = static_cast<std::size_t>(guard);
+  const __m256i one = _mm256_set1_epi8(1);
+  const __m256i need = _mm256_set1_epi8(static_cast<char>(rank));
+  const __m256i above = _mm256_set1_epi8(static_cast<char>(never_max + 1));  // x >= never_max + 1
+  std::size_t i = lo;
+  for (; i + 32 <= hi; i += 32) {
+    const __m256i cut = load8(x + i);
+    const __m256i level = lookup(cut);
+    __m256i count = _mm256_setzero_si256();
+    for (std::size_t j = i - g - t; j < i - g; ++j) count = tally(count, load8(x + j), level);
+    for (std::size_t j = i + g + 1; j <= i + g + t; ++j) count = tally(count, load8(x + j), level);
+    __m256i hit = _mm256_cmpeq_epi8(_mm256_max_epu8(count, need), count);
+    if (never_max >= 0) hit = _mm256_and_si256(hit, _mm256_cmpeq_epi8(_mm256_max_epu8(cut, above), cut));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(mask + i), _mm256_and_si256(hit, one));
+  }
+  return i;
+}
+
+template <WindowStat Stat>
+std::size_t direct_test(const double* v, std::size_t lo, std::size_t hi, int train, int guard,
+                        double inv_cells, double a, double b, std::uint8_t* mask) {
+  const std::size_t t = static_cast<std::size_t>(train), g = static_cast<std::size_t>(guard);
+  const __m256d inv = _mm256_set1_pd(inv_cells), va = _mm256_set1_pd(a), vb = _mm256_set1_pd(b);
+  std::size_t i = lo;
+  for (; i + 4 <= hi; i += 4) {
+    __m256d left = _mm256_setzero_pd();
+    __m256d right = _mm256_setzero_pd();
+    for (std::size_t j = i - g - t; j < i - g; ++j) left = _mm256_add_pd(left, _mm256_loadu_pd(v + j));
+    // CA keeps one accumulator running through both sides, as the reference does.
+    if constexpr (Stat == WindowStat::sum) right = left;
+    for (std::size_t j = i + g + 1; j <= i + g + t; ++j)
+      right = _mm256_add_pd(right, _mm256_loadu_pd(v + j));
+    __m256d z;
+    if constexpr (Stat == WindowStat::sum) z = _mm256_mul_pd(right, inv);
+    else if constexpr (Stat == WindowStat::max_side)
+      z = _mm256_max_pd(_mm256_mul_pd(left, inv), _mm256_mul_pd(right, inv));
+    else z = _mm256_min_pd(_mm256_mul_pd(left, inv), _mm256_mul_pd(right, inv));
+    const __m256d threshold = _mm256_add_pd(_mm256_mul_pd(va, z), vb);
+    const unsigned bits = static_cast<unsigned>(
+        _mm256_movemask_pd(_mm256_cmp_pd(_mm256_loadu_pd(v + i), threshold, _CMP_GT_OQ)));
+    const std::uint32_t bytes = spread4(bits);
+    __builtin_memcpy(mask + i, &bytes, 4);
+  }
+  return i;
+}
+
+std::size_t direct_test_f64(const double* v, std::size_t lo, std::size_t hi, int train, int guard,
+                            WindowStat stat, double inv_cells, double a, double b,
+                            std::uint8_t* mask) {
+  switch (stat) {
+    case WindowStat::max_side:
+      return direct_test<WindowStat::max_side>(v, lo, hi, train, guard, inv_cells, a, b, mask);
+    case WindowStat::min_side:
+      return direct_test<WindowStat::min_side>(v, lo, hi, train, guard, inv_cells, a, b, mask);
+    case WindowStat::sum: break;
+  }
+  return direct_test<WindowStat::sum>(v, lo, hi, train, guard, inv_cells, a, b, mask);
+}
+
+}  // namespace
+
+const RowOps& avx2_row_ops() {
+  static const RowOps ops{prefix_u16, limit_test_u16, rank_test_u8, direct_test_f64};
+  return ops;
+}
+
+}  // namespace bfar::cpu
+
+#pragma GCC pop_options

@@ -1,0 +1,67 @@
+// Row primitives that each instruction set implements in its own
+// translation unit (avx2_rows.cpp, avx512_rows.cpp). They take plain
+// pointers and sizes only, so no standard-library template is instantiated
+// under an ISA target. The portable driver (simd_kernel.cpp) builds the
+// lookup tables with the reference expressions and handles everything that
+// is not a full window (range ends, maps, TM), so the masks these produce
+// are bit-identical to the scalar oracle.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace bfar::cpu {
+
+/// The window statistic U of CA, GO and SO on full windows.
+enum class WindowStat : int { sum, max_side, min_side };
+
+/// How limit_test_u16 decides: mask = U < limit[x], which by construction
+/// equals v(x) > a * (double(U) * inv_cells) + b for the raw domain (an ISA
+/// may use either form).
+struct LimitTest {
+  const std::uint16_t* limit = nullptr;  ///< 256 entries
+  double inv_cells = 0, a = 0, b = 0;
+};
+
+/// Each test processes i = lo, lo + W, ... in whole vectors of its width W
+/// and returns the first index it did not process (<= hi); the caller
+/// finishes the rest with the reference arithmetic.
+struct RowOps {
+  /// p[0] = 0, p[i+1] = p[i] + x[i] (mod 2^16) for i < n. Window sums of up to
+  /// 257 uint8 cells are exact as differences mod 2^16.
+  void (*prefix_u16)(const std::uint8_t* x, std::size_t n, std::uint16_t* p);
+
+  /// For i in [lo, hi) with full windows (train + guard cells exist on both
+  /// sides): U(i) from p (both-side sum, or max/min of the side sums) and
+  /// mask[i] = U(i) < limit[x[i]].
+  std::size_t (*limit_test_u16)(const std::uint8_t* x, const std::uint16_t* p, std::size_t lo,
+                                std::size_t hi, int train, int guard, WindowStat stat,
+                                const LimitTest& test, std::uint8_t* mask);
+
+  /// OS by rank counting, for i in [lo, hi) with full windows (2*train <= 255).
+  /// The rank-th smallest training cell is <= q[x] exactly when at least
+  /// `rank` training cells are <= q[x], so
+  ///   mask[i] = x[i] > never_max && #{training cells j of i : x[j] <= q[x[i]]} >= rank,
+  /// where never_max is the largest x that no estimate can fall below (-1 if none).
+  std::size_t (*rank_test_u8)(const std::uint8_t* x, std::size_t lo, std::size_t hi, int train,
+                              int guard, int rank, const std::uint8_t* q, int never_max,
+                              std::uint8_t* mask);
+
+  /// Threshold test in double on mapped values v, for i in [lo, hi) with full
+  /// windows: sums of the training cells in ascending order (left side, then
+  /// right side; one accumulator for sum, one per side otherwise), Z = sum *
+  /// inv_cells (max/min of the side means for GO/SO), mask[i] = v[i] > a*Z + b.
+  std::size_t (*direct_test_f64)(const double* v, std::size_t lo, std::size_t hi, int train,
+                                 int guard, WindowStat stat, double inv_cells, double a, double b,
+                                 std::uint8_t* mask);
+};
+
+/// The row primitives of each ISA; call only where cpu_supports_*() is true.
+const RowOps& avx2_row_ops();
+const RowOps& avx512_row_ops();
+
+/// Run-time CPU (and OS state) support.
+bool cpu_supports_avx2() noexcept;
+bool cpu_supports_avx512() noexcept;  ///< AVX-512 F + BW
+
+}  // namespace bfar::cpu

@@ -1,0 +1,417 @@
+// The portable driver of the vectorized backends. It is compiled for the
+// baseline ISA; the per-ISA row primitives (row_ops.hpp) do the full-window
+// cells, and this file does everything else with the reference arithmetic
+// of kernels/reference_rows.hpp, so uint8 masks are bit-identical to the
+// scalar oracle:
+//   * lookup tables (limit[x], q[x]) built by evaluating the reference
+//     threshold expression, which is monotone in the window statistic;
+//   * cells whose window is truncated (the range ends) and the vector tails;
+//   * TM, and everything when the threshold or noise maps are requested.
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <limits>
+#include <vector>
+
+#include "bfar/cpu/row_ops.hpp"
+#include "bfar/cpu/simd_backends.hpp"
+#include "bfar/kernels/reference_rows.hpp"
+
+namespace bfar::cpu {
+namespace {
+
+using reference::RowF32;
+using reference::RowU8;
+using reference::RowU8Direct;
+
+// Tested bins [begin, end): the range gate, with the reference's comparison.
+template <class T>
+std::pair<std::size_t, std::size_t> gate_of(const ScanView<T>& scan, const DetectorConfig& c) {
+  std::size_t begin = 0, end = scan.bins;
+  const auto inside = [&](std::size_t i) {
+    const double r = scan.range_of_bin(i);
+    return r >= c.min_range_m && r <= c.max_range_m;
+  };
+  while (begin < end && !inside(begin)) ++begin;
+  while (end > begin && !inside(end - 1)) --end;
+  return {begin, end};
+}
+
+// Number of U in [0, u_max] with threshold(U) < v (threshold nondecreasing).
+template <class U, class Threshold>
+U count_below(U u_max, double v, const Threshold& threshold) {
+  U lo = 0, hi = u_max + 1;  // answer in [lo, hi]
+  while (lo < hi) {
+    const U mid = lo + (hi - lo) / 2;
+    if (threshold(mid) < v) lo = mid + 1; else hi = mid;
+  }
+  return lo;
+}
+
+// How a uint8 scan's full-window cells are evaluated.
+enum class U8Path { limit16, limit64, rank8, reference, level, kstrongest };
+
+class SimdKernel final : public Kernel {
+ public:
+  SimdKernel(const DetectorConfig& config, const RowOps& ops)
+      : c_(config), ops_(ops), table_(domain_table(config.domain)) {
+    if (c_.uses_estimator())
+      for (int n = 0; n <= c_.full_window_cells(); ++n) {
+        const int left = std::min(n, c_.train);
+        estimators_.push_back(n == 0 ? Estimator{c_.estimator}
+                                     : estimator_at(c_, WindowCells{left, n - left}));
+      }
+    choose_u8_path();
+  }
+
+  void run(const ScanViewU8& scan, const OutputRequest& request, Detections& out) override {
+    out.reset(scan.azimuths, scan.bins, request);
+    const auto [g0, g1] = gate_of(scan, c_);
+    const bool maps = request.threshold || request.noise;
+    row_mask_.resize(scan.bins);
+    for (std::size_t a = 0; a < scan.azimuths; ++a) {
+      if (!scan.is_valid(a) || g0 >= g1) continue;
+      std::uint8_t* mask = request.mask ? out.mask.data() + a * scan.bins : row_mask_.data();
+      if (!request.mask) std::memset(mask, 0, scan.bins);
+      const std::uint8_t* x = scan.row(a);
+      if (maps) reference_row_u8(x, scan.bins, g0, g1, a, mask, out);
+      else fast_row_u8(x, scan.bins, g0, g1, mask);
+      emit(a, x, g0, g1, mask, out);
+    }
+  }
+
+  void run(const ScanViewF32& scan, const OutputRequest& request, Detections& out) override {
+    out.reset(scan.azimuths, scan.bins, request);
+    const auto [g0, g1] = gate_of(scan, c_);
+    const bool maps = request.threshold || request.noise;
+    row_mask_.resize(scan.bins);
+    RowF32 row(c_.domain, mapped_);
+    for (std::size_t a = 0; a < scan.azimuths; ++a) {
+      if (!scan.is_valid(a) || g0 >= g1) continue;
+      std::uint8_t* mask = request.mask ? out.mask.data() + a * scan.bins : row_mask_.data();
+      if (!request.mask) std::memset(mask, 0, scan.bins);
+      row.load(scan.row(a), scan.bins);
+      row_f32(row, scan.bins, g0, g1, maps, a, mask, out);
+      emit(a, scan.row(a), g0, g1, mask, out);
+    }
+  }
+
+ private:
+  // ---- set-up ------------------------------------------------------------
+
+  void choose_u8_path() {
+    const bool small_window = 2 * c_.train <= 254;
+    switch (c_.detector) {
+      case DetectorKind::fixed: u8_path_ = U8Path::level; break;
+      case DetectorKind::kstrongest: u8_path_ = U8Path::kstrongest; break;
+      case DetectorKind::bfar:
+      case DetectorKind::cfar:
+        if (c_.estimator == EstimatorKind::tm) u8_path_ = U8Path::reference;
+        else if (c_.estimator == EstimatorKind::os) u8_path_ = small_window ? U8Path::rank8 : U8Path::reference;
+        else if (c_.domain == Domain::raw && small_window) u8_path_ = U8Path::limit16;
+        else u8_path_ = U8Path::limit64;
+        break;
+    }
+    // The full-window estimate of CA averages 2*train cells; GO and SO one side's train cells.
+    cells_in_mean_ = c_.estimator == EstimatorKind::ca ? 2 * c_.train : c_.train;
+    stat_ = c_.estimator == EstimatorKind::go   ? WindowStat::max_side
+            : c_.estimator == EstimatorKind::so ? WindowStat::min_side
+                                                : WindowStat::sum;
+    const double factor = reference::mean_factor(table_, static_cast<std::size_t>(cells_in_mean_));
+    const auto threshold = [&](auto u) {
+      return reference::threshold_of(c_, static_cast<double>(u) * factor);
+    };
+    switch (u8_path_) {
+      case U8Path::limit16: {
+        const std::uint32_t u_max = 255u * static_cast<std::uint32_t>(cells_in_mean_);
+        for (int x = 0; x < 256; ++x)
+          limit16_[x] = static_cast<std::uint16_t>(count_below(u_max, table_.value[x], threshold));
+        limit_test_ = {limit16_.data(), factor, c_.scale,
+                       c_.detector == DetectorKind::cfar ? 0.0 : c_.offset};
+        break;
+      }
+      case U8Path::limit64: {
+        const std::uint64_t u_max = table_.fixed[255] * static_cast<std::uint64_t>(cells_in_mean_);
+        for (int x = 0; x < 256; ++x) limit64_[x] = count_below(u_max, table_.value[x], threshold);
+        break;
+      }
+      case U8Path::rank8: {
+        // Detection iff v(x) > T(v(x_k)); T(v(y)) is nondecreasing in y, so
+        // iff x_k <= q[x] = max{y : T(v(y)) < v(x)} (none: x <= never_max_).
+        const Estimator& full = estimators_.back();
+        rank_ = full.rank;
+        never_max_ = -1;
+        for (int x = 0; x < 256; ++x) {
+          int q = -1;
+          while (q < 255 && reference::threshold_of(c_, table_.value[q + 1]) < table_.value[x]) ++q;
+          if (q < 0) never_max_ = x;
+          q_[x] = static_cast<std::uint8_t>(std::max(q, 0));
+        }
+        break;
+      }
+      case U8Path::level: {
+        level_min_ = 256;  // smallest x with v(x) > b
+        for (int x = 255; x >= 0 && table_.value[x] > c_.offset; --x) level_min_ = x;
+        break;
+      }
+      case U8Path::reference:
+      case U8Path::kstrongest: break;
+    }
+  }
+
+  // ---- uint8 rows ------------------------------------------------------------
+
+  void fast_row_u8(const std::uint8_t* x, std::size_t bins, std::size_t g0, std::size_t g1,
+                   std::uint8_t* mask) {
+    switch (u8_path_) {
+      case U8Path::level:
+        for (std::size_t i = g0; i < g1; ++i) mask[i] = x[i] >= level_min_;
+        return;
+      case U8Path::kstrongest:
+        kstrongest_u8(x, g0, g1, mask);
+        return;
+      case U8Path::reference:
+        reference_cells_u8(x, bins, g0, g1, mask);
+        return;
+      default: break;
+    }
+    // Full windows: [reach, bins - reach) within the gate.
+    const std::size_t reach = static_cast<std::size_t>(c_.train + c_.guard);
+    const std::size_t f0 = std::max(g0, reach);
+    const std::size_t f1 = bins > reach ? std::min(g1, bins - reach) : 0;
+    if (f0 >= f1) {
+      reference_cells_u8(x, bins, g0, g1, mask);
+      return;
+    }
+    reference_cells_u8(x, bins, g0, f0, mask);
+    std::size_t done = f0;
+    switch (u8_path_) {
+      case U8Path::limit16:
+        p16_.resize(bins + 1);
+        ops_.prefix_u16(x, bins, p16_.data());
+        done = ops_.limit_test_u16(x, p16_.data(), f0, f1, c_.train, c_.guard, stat_, limit_test_,
+                                   mask);
+        break;
+      case U8Path::rank8:
+        done = ops_.rank_test_u8(x, f0, f1, c_.train, c_.guard, rank_, q_.data(), never_max_, mask);
+        break;
+      case U8Path::limit64:
+        done = limit64_row(x, bins, f0, f1, mask);
+        break;
+      default: break;
+    }
+    reference_cells_u8(x, bins, done, g1, mask);
+  }
+
+  // CA/GO/SO in any domain: exact 64-bit prefix sums and the limit table.
+  std::size_t limit64_row(const std::uint8_t* x, std::size_t bins, std::size_t f0, std::size_t f1,
+                          std::uint8_t* mask) {
+    p64_.resize(bins + 1);
+    p64_[0] = 0;
+    for (std::size_t i = 0; i < bins; ++i) p64_[i + 1] = p64_[i] + table_.fixed[x[i]];
+    const std::size_t t = static_cast<std::size_t>(c_.train), g = static_cast<std::size_t>(c_.guard);
+    const std::uint64_t* p = p64_.data();
+    for (std::size_t i = f0; i < f1; ++i) {
+      const std::uint64_t left = p[i - g] - p[i - g - t];
+      const std::uint64_t right = p[i + g + t + 1] - p[i + g + 1];
+      const std::uint64_t u = stat_ == WindowStat::sum        ? left + right
+                              : stat_ == WindowStat::max_side ? std::max(left, right)
+                                                              : std::min(left, right);
+      mask[i] = u < limit64_[x[i]];
+    }
+    return f1;
+  }
+
+  // The reference arithmetic, cell by cell, for bins [begin, end).
+  void reference_cells_u8(const std::uint8_t* x, std::size_t bins, std::size_t begin,
+                          std::size_t end, std::uint8_t* mask) {
+    const RowU8Direct row(table_, x);
+    const int min_cells = c_.resolved_min_train_cells();
+    for (std::size_t i = begin; i < end; ++i) {
+      const WindowRanges w = window_ranges(i, bins, c_.train, c_.guard);
+      if (w.cells().total() < min_cells) continue;
+      const double z = reference::estimate(row, w, estimators_[w.cells().total()], window_u8_);
+      mask[i] = row.value(i) > reference::threshold_of(c_, z);
+    }
+  }
+
+  // Maps requested: the whole row with the reference arithmetic.
+  void reference_row_u8(const std::uint8_t* x, std::size_t bins, std::size_t g0, std::size_t g1,
+                        std::size_t a, std::uint8_t* mask, Detections& out) {
+    if (c_.detector == DetectorKind::kstrongest) {
+      kstrongest_u8(x, g0, g1, mask);
+      if (!out.threshold.empty())
+        std::fill(out.threshold.begin() + static_cast<std::ptrdiff_t>(a * bins + g0),
+                  out.threshold.begin() + static_cast<std::ptrdiff_t>(a * bins + g1),
+                  static_cast<float>(c_.z_min));
+      return;
+    }
+    RowU8 row(table_, p64_);
+    row.load(x, bins);
+    reference_maps(row, bins, g0, g1, a, mask, out, window_u8_);
+  }
+
+  template <class Row, class Window>
+  void reference_maps(const Row& row, std::size_t bins, std::size_t g0, std::size_t g1,
+                      std::size_t a, std::uint8_t* mask, Detections& out, Window& window) {
+    const int min_cells = c_.resolved_min_train_cells();
+    for (std::size_t i = g0; i < g1; ++i) {
+      double threshold = c_.offset;
+      if (c_.uses_estimator()) {
+        const WindowRanges w = window_ranges(i, bins, c_.train, c_.guard);
+        if (w.cells().total() < min_cells) continue;
+        const double z = reference::estimate(row, w, estimators_[w.cells().total()], window);
+        threshold = reference::threshold_of(c_, z);
+        if (!out.noise.empty()) out.noise[a * bins + i] = static_cast<float>(z);
+      }
+      if (!out.threshold.empty()) out.threshold[a * bins + i] = static_cast<float>(threshold);
+      mask[i] = row.value(i) > threshold;
+    }
+  }
+
+  // k-strongest by histogram: the k-th largest value tau, all cells above it,
+  // and the farthest cells equal to it — the oracle's order (value, then the
+  // farther bin), without sorting.
+  void kstrongest_u8(const std::uint8_t* x, std::size_t g0, std::size_t g1, std::uint8_t* mask) {
+    int lowest = 256;  // smallest x with v(x) >= z_min
+    for (int v = 255; v >= 0 && table_.value[v] >= c_.z_min; --v) lowest = v;
+    std::array<std::uint32_t, 256> histogram{};
+    for (std::size_t i = g0; i < g1; ++i) ++histogram[x[i]];
+    const std::uint32_t k = static_cast<std::uint32_t>(c_.k);
+    std::uint32_t above = 0;  // candidates greater than v
+    for (int v = 255; v >= lowest; --v) {
+      if (above + histogram[v] >= k) {
+        std::uint32_t equal_needed = k - above;
+        for (std::size_t i = g0; i < g1; ++i) mask[i] = x[i] > v;
+        for (std::size_t i = g1; i > g0 && equal_needed > 0; --i)
+          if (x[i - 1] == v) {
+            mask[i - 1] = 1;
+            --equal_needed;
+          }
+        return;
+      }
+      above += histogram[v];
+    }
+    for (std::size_t i = g0; i < g1; ++i) mask[i] = x[i] >= lowest;  // fewer than k candidates
+  }
+
+  // ---- float rows --------------------------------------------------------------
+
+  void row_f32(const RowF32& row, std::size_t bins, std::size_t g0, std::size_t g1, bool maps,
+               std::size_t a, std::uint8_t* mask, Detections& out) {
+    if (c_.detector == DetectorKind::kstrongest) {
+      kstrongest_f32(row, g0, g1, mask);
+      if (!out.threshold.empty())
+        std::fill(out.threshold.begin() + static_cast<std::ptrdiff_t>(a * bins + g0),
+                  out.threshold.begin() + static_cast<std::ptrdiff_t>(a * bins + g1),
+                  static_cast<float>(c_.z_min));
+      return;
+    }
+    const bool vectorized = !maps && c_.uses_estimator() && c_.estimator != EstimatorKind::os &&
+                            c_.estimator != EstimatorKind::tm;
+    const std::size_t reach = static_cast<std::size_t>(c_.train + c_.guard);
+    const std::size_t f0 = std::max(g0, reach);
+    const std::size_t f1 = bins > reach ? std::min(g1, bins - reach) : 0;
+    if (!vectorized || f0 >= f1) {
+      reference_maps(row, bins, g0, g1, a, mask, out, window_f64_);
+      return;
+    }
+    reference_maps(row, bins, g0, f0, a, mask, out, window_f64_);
+    const double b = c_.detector == DetectorKind::cfar ? 0.0 : c_.offset;
+    const std::size_t done =
+        ops_.direct_test_f64(mapped_.data(), f0, f1, c_.train, c_.guard, stat_,
+                             1.0 / static_cast<double>(cells_in_mean_), c_.scale, b, mask);
+    reference_maps(row, bins, done, g1, a, mask, out, window_f64_);
+  }
+
+  void kstrongest_f32(const RowF32& row, std::size_t g0, std::size_t g1, std::uint8_t* mask) {
+    candidates_.clear();
+    for (std::size_t i = g0; i < g1; ++i)
+      if (row.value(i) >= c_.z_min) candidates_.push_back(i);
+    const std::size_t keep = std::min(candidates_.size(), static_cast<std::size_t>(c_.k));
+    std::nth_element(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(keep),
+                     candidates_.end(), [&](std::size_t p, std::size_t q) {
+                       const float xp = row.stored(p), xq = row.stored(q);
+                       return xp != xq ? xp > xq : p > q;
+                     });
+    for (std::size_t j = 0; j < keep; ++j) mask[candidates_[j]] = 1;
+  }
+
+  // ---- output --------------------------------------------------------------------
+
+  template <class T>
+  static void emit(std::size_t a, const T* x, std::size_t g0, std::size_t g1,
+                   const std::uint8_t* mask, Detections& out) {
+    std::size_t i = g0;
+    while (i < g1) {
+      if (i + 8 <= g1) {  // skip empty stretches eight cells at a time
+        std::uint64_t word;
+        std::memcpy(&word, mask + i, 8);
+        if (word == 0) {
+          i += 8;
+          continue;
+        }
+      }
+      if (mask[i])
+        out.points.push_back({static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(i),
+                              static_cast<float>(x[i])});
+      ++i;
+    }
+  }
+
+  DetectorConfig c_;
+  const RowOps& ops_;
+  const DomainTable& table_;
+  std::vector<Estimator> estimators_;  ///< by number of training cells
+  U8Path u8_path_ = U8Path::reference;
+  WindowStat stat_ = WindowStat::sum;
+  int cells_in_mean_ = 1;
+  std::array<std::uint16_t, 256> limit16_{};
+  std::array<std::uint64_t, 256> limit64_{};
+  LimitTest limit_test_;
+  std::array<std::uint8_t, 256> q_{};
+  int rank_ = 1, never_max_ = -1, level_min_ = 256;
+  // Scratch, sized on first use.
+  std::vector<std::uint16_t> p16_;
+  std::vector<std::uint64_t> p64_;
+  std::vector<std::uint8_t> row_mask_, window_u8_;
+  std::vector<double> mapped_, window_f64_;
+  std::vector<std::size_t> candidates_;
+};
+
+class SimdBackend final : public Backend {
+ public:
+  using Supported = bool (*)() noexcept;
+  using Ops = const RowOps& (*)();
+  SimdBackend(const char* name, const char* description, Supported is_supported, Ops ops)
+      : name_(name), description_(description), supported_(is_supported), ops_(ops) {}
+
+  std::string_view name() const noexcept override { return name_; }
+  std::string describe() const override { return description_; }
+  bool supported() const noexcept override { return supported_(); }
+  std::unique_ptr<Kernel> make_kernel(const DetectorConfig& config) const override {
+    return std::make_unique<SimdKernel>(config, ops_());
+  }
+
+ private:
+  const char* name_;
+  const char* description_;
+  Supported supported_;
+  Ops ops_;
+};
+
+}  // namespace
+
+const Backend& avx512_backend() {
+  static const SimdBackend backend("avx512", "AVX-512 F+BW: uint16 prefix sums, 32-lane tables",
+                                   cpu_supports_avx512, avx512_row_ops);
+  return backend;
+}
+
+const Backend& avx2_backend() {
+  static const SimdBackend backend("avx2", "AVX2: uint16 prefix sums, double thresholds",
+                                   cpu_supports_avx2, avx2_row_ops);
+  return backend;
+}
+
+}  // namespace bfar::cpu
