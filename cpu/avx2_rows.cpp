@@ -74,7 +74,11 @@ std::size_t limit_test(const std::uint8_t* x, const std::uint16_t* p, std::size_
   const __m256d inv = _mm256_set1_pd(test.inv_cells), a = _mm256_set1_pd(test.a),
                 b = _mm256_set1_pd(test.b);
   std::size_t i = lo;
-  for (; i + 16 <= hi; i += 16) {
+  for (; i < hi; i += 16) {
+    if (i + 16 > hi) {  // one overlapping vector instead of a scalar tail
+      if (hi - lo < 16) break;
+      i = hi - 16;
+    }
     const __m256i left = _mm256_sub_epi16(load16(p + i - g), load16(p + i - g - t));
     const __m256i right = _mm256_sub_epi16(load16(p + i + g + t + 1), load16(p + i + g + 1));
     __m256i u;
@@ -140,17 +144,69 @@ std::size_t rank_test_u8(const std::uint8_t* x, std::size_t lo, std::size_t hi, 
   const __m256i need = _mm256_set1_epi8(static_cast<char>(rank));
   const __m256i above = _mm256_set1_epi8(static_cast<char>(never_max + 1));  // x >= never_max + 1
   std::size_t i = lo;
-  for (; i + 32 <= hi; i += 32) {
+  for (; i < hi; i += 32) {
+    if (i + 32 > hi) {  // one overlapping vector instead of a scalar tail
+      if (hi - lo < 32) break;
+      i = hi - 32;
+    }
     const __m256i cut = load8(x + i);
     const __m256i level = lookup(cut);
-    __m256i count = _mm256_setzero_si256();
-    for (std::size_t j = i - g - t; j < i - g; ++j) count = tally(count, load8(x + j), level);
-    for (std::size_t j = i + g + 1; j <= i + g + t; ++j) count = tally(count, load8(x + j), level);
-    __m256i hit = _mm256_cmpeq_epi8(_mm256_max_epu8(count, need), count);
+    // Four independent counts (each side split in two) in registers, so the
+    // additions are not one serial chain.
+    __m256i c0 = _mm256_setzero_si256(), c1 = c0, c2 = c0, c3 = c0;
+    const std::uint8_t* left = x + i - g - t;
+    const std::uint8_t* right = x + i + g + 1;
+    std::size_t j = 0;
+    for (; j + 2 <= t; j += 2) {
+      c0 = tally(c0, load8(left + j), level);
+      c1 = tally(c1, load8(left + j + 1), level);
+      c2 = tally(c2, load8(right + j), level);
+      c3 = tally(c3, load8(right + j + 1), level);
+    }
+    if (j < t) {
+      c0 = tally(c0, load8(left + j), level);
+      c2 = tally(c2, load8(right + j), level);
+    }
+    const __m256i total = _mm256_add_epi8(_mm256_add_epi8(c0, c1), _mm256_add_epi8(c2, c3));
+    __m256i hit = _mm256_cmpeq_epi8(_mm256_max_epu8(total, need), total);
     if (never_max >= 0) hit = _mm256_and_si256(hit, _mm256_cmpeq_epi8(_mm256_max_epu8(cut, above), cut));
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(mask + i), _mm256_and_si256(hit, one));
   }
   return i;
+}
+
+// U vectors of cells at i, i + 4, ...: independent accumulators so the
+// additions of one window (in the reference's order) overlap across vectors.
+template <WindowStat Stat, int U>
+inline void direct_block(const double* v, std::size_t i, std::size_t t, std::size_t g, __m256d inv,
+                         __m256d va, __m256d vb, std::uint8_t* mask) {
+  __m256d left[U], right[U];
+#pragma GCC unroll 4
+  for (int u = 0; u < U; ++u) left[u] = right[u] = _mm256_setzero_pd();
+  for (std::size_t j = 0; j < t; ++j)
+#pragma GCC unroll 4
+    for (int u = 0; u < U; ++u) left[u] = _mm256_add_pd(left[u], _mm256_loadu_pd(v + i + 4 * u - g - t + j));
+  // CA keeps one accumulator running through both sides, as the reference does.
+  if constexpr (Stat == WindowStat::sum)
+#pragma GCC unroll 4
+    for (int u = 0; u < U; ++u) right[u] = left[u];
+  for (std::size_t j = 0; j < t; ++j)
+#pragma GCC unroll 4
+    for (int u = 0; u < U; ++u) right[u] = _mm256_add_pd(right[u], _mm256_loadu_pd(v + i + 4 * u + g + 1 + j));
+#pragma GCC unroll 4
+  for (int u = 0; u < U; ++u) {
+    __m256d z;
+    if constexpr (Stat == WindowStat::sum) z = _mm256_mul_pd(right[u], inv);
+    else if constexpr (Stat == WindowStat::max_side) z = _mm256_max_pd(_mm256_mul_pd(left[u], inv), _mm256_mul_pd(right[u], inv));
+    else z = _mm256_min_pd(_mm256_mul_pd(left[u], inv), _mm256_mul_pd(right[u], inv));
+    const __m256d threshold = _mm256_add_pd(_mm256_mul_pd(va, z), vb);
+    std::uint8_t* out = mask + i + 4 * u;
+    const __m256d cut = _mm256_loadu_pd(v + i + 4 * u);
+    const unsigned bits =
+        static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(cut, threshold, _CMP_GT_OQ)));
+    const std::uint32_t bytes = spread4(bits);
+    __builtin_memcpy(out, &bytes, 4);
+  }
 }
 
 template <WindowStat Stat>
@@ -159,24 +215,13 @@ std::size_t direct_test(const double* v, std::size_t lo, std::size_t hi, int tra
   const std::size_t t = static_cast<std::size_t>(train), g = static_cast<std::size_t>(guard);
   const __m256d inv = _mm256_set1_pd(inv_cells), va = _mm256_set1_pd(a), vb = _mm256_set1_pd(b);
   std::size_t i = lo;
-  for (; i + 4 <= hi; i += 4) {
-    __m256d left = _mm256_setzero_pd();
-    __m256d right = _mm256_setzero_pd();
-    for (std::size_t j = i - g - t; j < i - g; ++j) left = _mm256_add_pd(left, _mm256_loadu_pd(v + j));
-    // CA keeps one accumulator running through both sides, as the reference does.
-    if constexpr (Stat == WindowStat::sum) right = left;
-    for (std::size_t j = i + g + 1; j <= i + g + t; ++j)
-      right = _mm256_add_pd(right, _mm256_loadu_pd(v + j));
-    __m256d z;
-    if constexpr (Stat == WindowStat::sum) z = _mm256_mul_pd(right, inv);
-    else if constexpr (Stat == WindowStat::max_side)
-      z = _mm256_max_pd(_mm256_mul_pd(left, inv), _mm256_mul_pd(right, inv));
-    else z = _mm256_min_pd(_mm256_mul_pd(left, inv), _mm256_mul_pd(right, inv));
-    const __m256d threshold = _mm256_add_pd(_mm256_mul_pd(va, z), vb);
-    const unsigned bits = static_cast<unsigned>(
-        _mm256_movemask_pd(_mm256_cmp_pd(_mm256_loadu_pd(v + i), threshold, _CMP_GT_OQ)));
-    const std::uint32_t bytes = spread4(bits);
-    __builtin_memcpy(mask + i, &bytes, 4);
+  for (; i + 4 * 4 <= hi; i += 4 * 4) direct_block<Stat, 4>(v, i, t, g, inv, va, vb, mask);
+  for (; i < hi; i += 4) {
+    if (i + 4 > hi) {  // one overlapping vector instead of a scalar tail
+      if (hi - lo < 4) break;
+      i = hi - 4;
+    }
+    direct_block<Stat, 1>(v, i, t, g, inv, va, vb, mask);
   }
   return i;
 }

@@ -69,7 +69,11 @@ std::size_t limit_test(const std::uint8_t* x, const std::uint16_t* p, std::size_
   const std::size_t t = static_cast<std::size_t>(train), g = static_cast<std::size_t>(guard);
   const __m512i one = _mm512_set1_epi16(1);
   std::size_t i = lo;
-  for (; i + 32 <= hi; i += 32) {
+  for (; i < hi; i += 32) {
+    if (i + 32 > hi) {  // one overlapping vector instead of a scalar tail
+      if (hi - lo < 32) break;
+      i = hi - 32;
+    }
     const __m512i left = _mm512_sub_epi16(_mm512_loadu_si512(p + i - g), _mm512_loadu_si512(p + i - g - t));
     const __m512i right = _mm512_sub_epi16(_mm512_loadu_si512(p + i + g + t + 1), _mm512_loadu_si512(p + i + g + 1));
     __m512i u;
@@ -116,6 +120,12 @@ struct Q256 {
   }
 };
 
+// count + 1 in every byte lane whose cell at `at` is <= level.
+inline __m512i tally(__m512i level, __m512i count, const std::uint8_t* at) {
+  return _mm512_sub_epi8(count,
+                         _mm512_movm_epi8(_mm512_cmple_epu8_mask(_mm512_loadu_si512(at), level)));
+}
+
 std::size_t rank_test_u8(const std::uint8_t* x, std::size_t lo, std::size_t hi, int train,
                          int guard, int rank, const std::uint8_t* q, int never_max,
                          std::uint8_t* mask) {
@@ -125,19 +135,68 @@ std::size_t rank_test_u8(const std::uint8_t* x, std::size_t lo, std::size_t hi, 
   const __m512i need = _mm512_set1_epi8(static_cast<char>(rank));
   const __m512i floor = _mm512_set1_epi8(static_cast<char>(never_max < 0 ? 0 : never_max));
   std::size_t i = lo;
-  for (; i + 64 <= hi; i += 64) {
+  for (; i < hi; i += 64) {
+    if (i + 64 > hi) {  // one overlapping vector instead of a scalar tail
+      if (hi - lo < 64) break;
+      i = hi - 64;
+    }
     const __m512i cut = _mm512_loadu_si512(x + i);
     const __m512i level = lookup(cut);
-    __m512i count = _mm512_setzero_si512();
-    for (std::size_t j = i - g - t; j < i - g; ++j)
-      count = _mm512_mask_add_epi8(count, _mm512_cmple_epu8_mask(_mm512_loadu_si512(x + j), level), count, one);
-    for (std::size_t j = i + g + 1; j <= i + g + t; ++j)
-      count = _mm512_mask_add_epi8(count, _mm512_cmple_epu8_mask(_mm512_loadu_si512(x + j), level), count, one);
-    __mmask64 hit = _mm512_cmpge_epu8_mask(count, need);
+    // Four independent counts (each side split in two) in registers, so the
+    // additions are not one serial chain; a 0xFF byte from movm is -1.
+    __m512i c0 = _mm512_setzero_si512(), c1 = c0, c2 = c0, c3 = c0;
+    const std::uint8_t* left = x + i - g - t;
+    const std::uint8_t* right = x + i + g + 1;
+    std::size_t j = 0;
+    for (; j + 2 <= t; j += 2) {
+      c0 = tally(level, c0, left + j);
+      c1 = tally(level, c1, left + j + 1);
+      c2 = tally(level, c2, right + j);
+      c3 = tally(level, c3, right + j + 1);
+    }
+    if (j < t) {
+      c0 = tally(level, c0, left + j);
+      c2 = tally(level, c2, right + j);
+    }
+    const __m512i total = _mm512_add_epi8(_mm512_add_epi8(c0, c1), _mm512_add_epi8(c2, c3));
+    __mmask64 hit = _mm512_cmpge_epu8_mask(total, need);
     if (never_max >= 0) hit &= _mm512_cmpgt_epu8_mask(cut, floor);
     _mm512_storeu_si512(mask + i, _mm512_maskz_mov_epi8(hit, one));
   }
   return i;
+}
+
+// U vectors of cells at i, i + 8, ...: independent accumulators so the
+// additions of one window (in the reference's order) overlap across vectors.
+template <WindowStat Stat, int U>
+inline void direct_block(const double* v, std::size_t i, std::size_t t, std::size_t g, __m512d inv,
+                         __m512d va, __m512d vb, std::uint8_t* mask) {
+  __m512d left[U], right[U];
+#pragma GCC unroll 4
+  for (int u = 0; u < U; ++u) left[u] = right[u] = _mm512_setzero_pd();
+  for (std::size_t j = 0; j < t; ++j)
+#pragma GCC unroll 4
+    for (int u = 0; u < U; ++u) left[u] = _mm512_add_pd(left[u], _mm512_loadu_pd(v + i + 8 * u - g - t + j));
+  // CA keeps one accumulator running through both sides, as the reference does.
+  if constexpr (Stat == WindowStat::sum)
+#pragma GCC unroll 4
+    for (int u = 0; u < U; ++u) right[u] = left[u];
+  for (std::size_t j = 0; j < t; ++j)
+#pragma GCC unroll 4
+    for (int u = 0; u < U; ++u) right[u] = _mm512_add_pd(right[u], _mm512_loadu_pd(v + i + 8 * u + g + 1 + j));
+#pragma GCC unroll 4
+  for (int u = 0; u < U; ++u) {
+    __m512d z;
+    if constexpr (Stat == WindowStat::sum) z = _mm512_mul_pd(right[u], inv);
+    else if constexpr (Stat == WindowStat::max_side) z = _mm512_max_pd(_mm512_mul_pd(left[u], inv), _mm512_mul_pd(right[u], inv));
+    else z = _mm512_min_pd(_mm512_mul_pd(left[u], inv), _mm512_mul_pd(right[u], inv));
+    const __m512d threshold = _mm512_add_pd(_mm512_mul_pd(va, z), vb);
+    std::uint8_t* out = mask + i + 8 * u;
+    const __m512d cut = _mm512_loadu_pd(v + i + 8 * u);
+    const __mmask8 hit = _mm512_cmp_pd_mask(cut, threshold, _CMP_GT_OQ);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(out),
+                     _mm512_cvtepi64_epi8(_mm512_maskz_mov_epi64(hit, _mm512_set1_epi64(1))));
+  }
 }
 
 template <WindowStat Stat>
@@ -145,25 +204,14 @@ std::size_t direct_test(const double* v, std::size_t lo, std::size_t hi, int tra
                         double inv_cells, double a, double b, std::uint8_t* mask) {
   const std::size_t t = static_cast<std::size_t>(train), g = static_cast<std::size_t>(guard);
   const __m512d inv = _mm512_set1_pd(inv_cells), va = _mm512_set1_pd(a), vb = _mm512_set1_pd(b);
-  const __m512i one = _mm512_set1_epi64(1);
   std::size_t i = lo;
-  for (; i + 8 <= hi; i += 8) {
-    __m512d left = _mm512_setzero_pd();
-    __m512d right = _mm512_setzero_pd();
-    for (std::size_t j = i - g - t; j < i - g; ++j) left = _mm512_add_pd(left, _mm512_loadu_pd(v + j));
-    // CA keeps one accumulator running through both sides, as the reference does.
-    if constexpr (Stat == WindowStat::sum) right = left;
-    for (std::size_t j = i + g + 1; j <= i + g + t; ++j)
-      right = _mm512_add_pd(right, _mm512_loadu_pd(v + j));
-    __m512d z;
-    if constexpr (Stat == WindowStat::sum) z = _mm512_mul_pd(right, inv);
-    else if constexpr (Stat == WindowStat::max_side)
-      z = _mm512_max_pd(_mm512_mul_pd(left, inv), _mm512_mul_pd(right, inv));
-    else z = _mm512_min_pd(_mm512_mul_pd(left, inv), _mm512_mul_pd(right, inv));
-    const __m512d threshold = _mm512_add_pd(_mm512_mul_pd(va, z), vb);
-    const __mmask8 hit = _mm512_cmp_pd_mask(_mm512_loadu_pd(v + i), threshold, _CMP_GT_OQ);
-    _mm_storel_epi64(reinterpret_cast<__m128i*>(mask + i),
-                     _mm512_cvtepi64_epi8(_mm512_maskz_mov_epi64(hit, one)));
+  for (; i + 4 * 8 <= hi; i += 4 * 8) direct_block<Stat, 4>(v, i, t, g, inv, va, vb, mask);
+  for (; i < hi; i += 8) {
+    if (i + 8 > hi) {  // one overlapping vector instead of a scalar tail
+      if (hi - lo < 8) break;
+      i = hi - 8;
+    }
+    direct_block<Stat, 1>(v, i, t, g, inv, va, vb, mask);
   }
   return i;
 }

@@ -23,9 +23,9 @@ struct LimitTest {
   double inv_cells = 0, a = 0, b = 0;
 };
 
-/// Each test processes i = lo, lo + W, ... in whole vectors of its width W
-/// and returns the first index it did not process (<= hi); the caller
-/// finishes the rest with the reference arithmetic.
+/// Each test processes [lo, hi) in whole vectors of its width W, the last one
+/// overlapping its predecessor, and returns hi — or lo when hi - lo < W, in
+/// which case the caller does those cells with the reference arithmetic.
 struct RowOps {
   /// p[0] = 0, p[i+1] = p[i] + x[i] (mod 2^16) for i < n. Window sums of up to
   /// 257 uint8 cells are exact as differences mod 2^16.

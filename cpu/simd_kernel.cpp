@@ -71,8 +71,8 @@ class SimdKernel final : public Kernel {
     row_mask_.resize(scan.bins);
     for (std::size_t a = 0; a < scan.azimuths; ++a) {
       if (!scan.is_valid(a) || g0 >= g1) continue;
+      // Every cell of the gate is written (0 or 1), so the scratch row needs no clearing.
       std::uint8_t* mask = request.mask ? out.mask.data() + a * scan.bins : row_mask_.data();
-      if (!request.mask) std::memset(mask, 0, scan.bins);
       const std::uint8_t* x = scan.row(a);
       if (maps) reference_row_u8(x, scan.bins, g0, g1, a, mask, out);
       else fast_row_u8(x, scan.bins, g0, g1, mask);
@@ -89,7 +89,6 @@ class SimdKernel final : public Kernel {
     for (std::size_t a = 0; a < scan.azimuths; ++a) {
       if (!scan.is_valid(a) || g0 >= g1) continue;
       std::uint8_t* mask = request.mask ? out.mask.data() + a * scan.bins : row_mask_.data();
-      if (!request.mask) std::memset(mask, 0, scan.bins);
       row.load(scan.row(a), scan.bins);
       row_f32(row, scan.bins, g0, g1, maps, a, mask, out);
       emit(a, scan.row(a), g0, g1, mask, out);
@@ -183,12 +182,16 @@ class SimdKernel final : public Kernel {
       reference_cells_u8(x, bins, g0, g1, mask);
       return;
     }
-    reference_cells_u8(x, bins, g0, f0, mask);
+    // Cells with truncated windows, then the full windows, then what the
+    // vectors left (nothing, unless the region is narrower than a vector).
+    if (u8_path_ == U8Path::limit16) {
+      p16_.resize(bins + 1);
+      ops_.prefix_u16(x, bins, p16_.data());
+    }
+    edge_cells_u8(x, bins, g0, f0, mask);
     std::size_t done = f0;
     switch (u8_path_) {
       case U8Path::limit16:
-        p16_.resize(bins + 1);
-        ops_.prefix_u16(x, bins, p16_.data());
         done = ops_.limit_test_u16(x, p16_.data(), f0, f1, c_.train, c_.guard, stat_, limit_test_,
                                    mask);
         break;
@@ -200,7 +203,65 @@ class SimdKernel final : public Kernel {
         break;
       default: break;
     }
-    reference_cells_u8(x, bins, done, g1, mask);
+    edge_cells_u8(x, bins, done, f1, mask);
+    edge_cells_u8(x, bins, f1, g1, mask);
+  }
+
+  void edge_cells_u8(const std::uint8_t* x, std::size_t bins, std::size_t begin, std::size_t end,
+                     std::uint8_t* mask) {
+    if (u8_path_ == U8Path::rank8) rank_cells_u8(x, bins, begin, end, mask);
+    else if (u8_path_ == U8Path::limit16) prefix_cells_u16(x, bins, begin, end, mask);
+    else reference_cells_u8(x, bins, begin, end, mask);
+  }
+
+  // CA/GO/SO (raw domain) cell by cell from the uint16 prefix sums: the same
+  // integer sums and the same double expression as reference::estimate.
+  void prefix_cells_u16(const std::uint8_t* x, std::size_t bins, std::size_t begin,
+                        std::size_t end, std::uint8_t* mask) const {
+    const std::uint16_t* p = p16_.data();
+    const int min_cells = c_.resolved_min_train_cells();
+    const auto sum = [p](std::size_t b, std::size_t e) {
+      return static_cast<std::uint16_t>(p[e] - p[b]);
+    };
+    const auto mean = [this](std::uint32_t u, std::size_t m) {
+      return static_cast<double>(u) * reference::mean_factor(table_, m);
+    };
+    for (std::size_t i = begin; i < end; ++i) {
+      const WindowRanges w = window_ranges(i, bins, c_.train, c_.guard);
+      const WindowCells cells = w.cells();
+      mask[i] = 0;
+      if (cells.total() < min_cells) continue;
+      const std::uint32_t left = sum(w.left_begin, w.left_end);
+      const std::uint32_t right = sum(w.right_begin, w.right_end);
+      double z;
+      if (c_.estimator == EstimatorKind::ca || cells.left == 0 || cells.right == 0) {
+        z = mean(left + right, static_cast<std::size_t>(cells.total()));
+      } else {
+        const double l = mean(left, static_cast<std::size_t>(cells.left));
+        const double r = mean(right, static_cast<std::size_t>(cells.right));
+        z = c_.estimator == EstimatorKind::go ? std::max(l, r) : std::min(l, r);
+      }
+      mask[i] = x[i] > reference::threshold_of(c_, z);
+    }
+  }
+
+  // OS by rank counting, cell by cell: the k-th smallest of the window is
+  // <= q[x] iff at least k cells are (see choose_u8_path), with the rank of
+  // the truncated window.
+  void rank_cells_u8(const std::uint8_t* x, std::size_t bins, std::size_t begin, std::size_t end,
+                     std::uint8_t* mask) const {
+    const int min_cells = c_.resolved_min_train_cells();
+    for (std::size_t i = begin; i < end; ++i) {
+      const WindowRanges w = window_ranges(i, bins, c_.train, c_.guard);
+      const int n = w.cells().total();
+      mask[i] = 0;
+      if (n < min_cells || x[i] <= never_max_) continue;
+      const std::uint8_t level = q_[x[i]];
+      int count = 0;
+      for (std::size_t j = w.left_begin; j < w.left_end; ++j) count += x[j] <= level;
+      for (std::size_t j = w.right_begin; j < w.right_end; ++j) count += x[j] <= level;
+      mask[i] = count >= estimators_[static_cast<std::size_t>(n)].rank;
+    }
   }
 
   // CA/GO/SO in any domain: exact 64-bit prefix sums and the limit table.
@@ -229,6 +290,7 @@ class SimdKernel final : public Kernel {
     const int min_cells = c_.resolved_min_train_cells();
     for (std::size_t i = begin; i < end; ++i) {
       const WindowRanges w = window_ranges(i, bins, c_.train, c_.guard);
+      mask[i] = 0;
       if (w.cells().total() < min_cells) continue;
       const double z = reference::estimate(row, w, estimators_[w.cells().total()], window_u8_);
       mask[i] = row.value(i) > reference::threshold_of(c_, z);
@@ -257,6 +319,7 @@ class SimdKernel final : public Kernel {
     const int min_cells = c_.resolved_min_train_cells();
     for (std::size_t i = g0; i < g1; ++i) {
       double threshold = c_.offset;
+      mask[i] = 0;
       if (c_.uses_estimator()) {
         const WindowRanges w = window_ranges(i, bins, c_.train, c_.guard);
         if (w.cells().total() < min_cells) continue;
@@ -325,6 +388,7 @@ class SimdKernel final : public Kernel {
   }
 
   void kstrongest_f32(const RowF32& row, std::size_t g0, std::size_t g1, std::uint8_t* mask) {
+    std::fill(mask + g0, mask + g1, std::uint8_t{0});
     candidates_.clear();
     for (std::size_t i = g0; i < g1; ++i)
       if (row.value(i) >= c_.z_min) candidates_.push_back(i);
