@@ -5,8 +5,10 @@ set -euo pipefail
 BFAR_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 BFAR_BUILD=${BFAR_BUILD:-$BFAR_ROOT/build}
 
-# Debian packages: compiler and CMake, libpng, CLI11, nlohmann-json, GoogleTest.
-BFAR_PACKAGES=(g++ cmake make libpng-dev libcli11-dev nlohmann-json3-dev libgtest-dev)
+# Debian packages: compiler and CMake, libpng, CLI11, nlohmann-json, oneTBB,
+# GoogleTest and Google Benchmark.
+BFAR_PACKAGES=(g++ cmake make libpng-dev libcli11-dev nlohmann-json3-dev libtbb-dev libgtest-dev
+               libbenchmark-dev)
 
 bfar_install_packages() {
   local missing=() pkg

@@ -20,6 +20,7 @@ bfar_test(kernels_tests
 bfar_test(threshold_math_tests
   SOURCES kernels/threshold_math_test.cpp kernels/monte_carlo_test.cpp
   DEPS bfar::kernels)
+bfar_test(cpu_tests SOURCES cpu/batch_test.cpp DEPS bfar::cpu)
 bfar_test(io_tests
   SOURCES io/npy_test.cpp io/oxford_png_test.cpp io/scan_file_test.cpp
   DEPS bfar::io)
