@@ -1,5 +1,6 @@
-// bfar detect INPUT: run one detector on one scan and write what was asked.
-// Everything is computed before anything is written, and every file is
+// bfar detect INPUT...: run one detector on one scan and write what was
+// asked, or on several scans at once (BatchDetector, --threads) and report
+// each. Everything is computed before anything is written, and every file is
 // written atomically, so a failure leaves no partial output.
 #include <chrono>
 #include <iostream>
@@ -7,27 +8,46 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <variant>
+#include <vector>
 
 #include "bfar/apps/commands.hpp"
 #include "bfar/apps/detector_options.hpp"
+#include "bfar/cpu/batch.hpp"
 #include "bfar/io/atomic_file.hpp"
 #include "bfar/io/npy.hpp"
 #include "bfar/io/scan_file.hpp"
 #include "bfar/kernels/detector.hpp"
+#include "bfar/kernels/error.hpp"
 #include "bfar/kernels/registry.hpp"
 
 namespace bfar::cli {
 namespace {
 
 struct DetectCommand {
-  std::string input;
+  std::vector<std::string> inputs;
   std::string format = "auto";
   double resolution = 0.0438;
   std::string backend;
   DetectorOptions detector;
   std::string out_mask, out_points, out_threshold, out_noise;
   bool json = false;
+  int threads = 0;  ///< several inputs: 0 = BFAR_THREADS or all cores
 };
+
+double ms_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+/// Checks --threads alone (a negative or too large count), without reading
+/// BFAR_THREADS, which only matters when several inputs run in parallel.
+void check_threads_option(int threads) {
+  try {
+    if (threads != 0) resolve_thread_count(threads);
+  } catch (const ConfigError& e) {
+    throw ConfigError(option_for_field(e.field()), e.value(), e.reason());
+  }
+}
 
 template <class T>
 std::string points_csv(const Detections& d, const ScanView<T>& scan) {
@@ -47,13 +67,12 @@ template <class T>
 void run_on(const DetectCommand& o, const DetectorConfig& config, const Scan<T>& scan,
             const char* dtype) {
   const OutputRequest request{!o.out_mask.empty(), !o.out_threshold.empty(), !o.out_noise.empty()};
-  Detector detector = o.backend.empty() ? Detector(config, request)
-                                        : Detector(config, o.backend, request);
+  Detector detector =
+      o.backend.empty() ? Detector(config, request) : Detector(config, o.backend, request);
   Detections out;
   const auto start = std::chrono::steady_clock::now();
   detector.detect(scan.view(), out);
-  const double ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  const double ms = ms_since(start);
 
   const std::string csv = o.out_points.empty() ? std::string() : points_csv(out, scan.view());
   if (!o.out_mask.empty()) io::write_npy(o.out_mask, out.mask.data(), out.azimuths, out.bins);
@@ -63,8 +82,9 @@ void run_on(const DetectCommand& o, const DetectorConfig& config, const Scan<T>&
   if (!o.out_points.empty()) io::write_text_atomically(o.out_points, csv);
 
   if (o.json) {
-    nlohmann::json j{{"input", o.input},
+    nlohmann::json j{{"input", o.inputs.front()},
                      {"backend", std::string(detector.backend().name())},
+                     {"threads", 1},  // one scan runs on one thread
                      {"dtype", dtype},
                      {"azimuths", scan.azimuths},
                      {"bins", scan.bins},
@@ -75,9 +95,103 @@ void run_on(const DetectCommand& o, const DetectorConfig& config, const Scan<T>&
                      {"ms", ms}};
     std::cout << j.dump(2) << "\n";
   } else {
-    std::cout << o.input << ": " << scan.azimuths << " x " << scan.bins << " " << dtype << ", "
-              << describe(config) << " on " << detector.backend().name() << ": " << out.count()
-              << " detections (" << ms << " ms)\n";
+    std::cout << o.inputs.front() << ": " << scan.azimuths << " x " << scan.bins << " " << dtype
+              << ", " << describe(config) << " on " << detector.backend().name() << ": "
+              << out.count() << " detections (" << ms << " ms)\n";
+  }
+}
+
+// --- several inputs --------------------------------------------------------
+
+/// The per-scan outputs (--out-mask, ...) name one file each, so they cannot
+/// serve several inputs; say so before any input is read.
+void reject_per_scan_outputs(const DetectCommand& o) {
+  const std::pair<const char*, const std::string*> outputs[] = {
+      {"--out-mask", &o.out_mask},
+      {"--out-points", &o.out_points},
+      {"--out-threshold", &o.out_threshold},
+      {"--out-noise", &o.out_noise}};
+  for (const auto& [option, path] : outputs)
+    if (!path->empty())
+      throw CLI::ValidationError(std::string(option) + " needs a single INPUT (got " +
+                                 std::to_string(o.inputs.size()) + ")");
+}
+
+BatchDetector make_batch(const DetectCommand& o, const DetectorConfig& config) {
+  try {
+    return o.backend.empty() ? BatchDetector(config, OutputRequest{}, o.threads)
+                             : BatchDetector(config, o.backend, OutputRequest{}, o.threads);
+  } catch (const ConfigError& e) {
+    if (e.field() != "threads") throw;  // BFAR_THREADS keeps its own name
+    throw ConfigError(option_for_field(e.field()), e.value(), e.reason());
+  }
+}
+
+struct ScanSummary {
+  const char* dtype = "";
+  std::size_t azimuths = 0, bins = 0, detections = 0;
+};
+
+/// Runs the scans of element type T (one batch) and fills their summaries.
+template <class T>
+void detect_all_of(BatchDetector& batch, const std::vector<io::AnyScan>& scans, const char* dtype,
+                   std::vector<ScanSummary>& summaries) {
+  std::vector<ScanView<T>> views;
+  std::vector<std::size_t> input_of;  // views[k] is input input_of[k]
+  for (std::size_t i = 0; i < scans.size(); ++i)
+    if (const auto* scan = std::get_if<Scan<T>>(&scans[i])) {
+      views.push_back(scan->view());
+      input_of.push_back(i);
+    }
+  if (views.empty()) return;
+  std::vector<Detections> outs;
+  batch.detect(std::span<const ScanView<T>>(views), outs);
+  for (std::size_t k = 0; k < views.size(); ++k)
+    summaries[input_of[k]] = {dtype, views[k].azimuths, views[k].bins, outs[k].count()};
+}
+
+void run_batch(const DetectCommand& o, const DetectorConfig& config,
+               const io::ScanReadOptions& read) {
+  reject_per_scan_outputs(o);
+  BatchDetector batch = make_batch(o, config);
+  std::vector<io::AnyScan> scans;
+  scans.reserve(o.inputs.size());
+  for (const std::string& input : o.inputs) scans.push_back(io::read_scan(input, read));
+
+  // Inputs may mix uint8 and float32: one batch per element type, reported in input order.
+  std::vector<ScanSummary> summaries(scans.size());
+  const auto start = std::chrono::steady_clock::now();
+  detect_all_of<std::uint8_t>(batch, scans, "uint8", summaries);
+  detect_all_of<float>(batch, scans, "float32", summaries);
+  const double ms = ms_since(start);
+
+  const std::string backend(batch.backend().name());
+  if (o.json) {
+    nlohmann::json j{{"backend", backend},
+                     {"threads", batch.threads()},
+                     {"config", describe(config)},
+                     {"scans", nlohmann::json::array()},
+                     {"detections", 0},
+                     {"ms", ms}};
+    std::size_t total = 0;
+    for (std::size_t i = 0; i < scans.size(); ++i) {
+      const ScanSummary& s = summaries[i];
+      j["scans"].push_back({{"input", o.inputs[i]},
+                            {"dtype", s.dtype},
+                            {"azimuths", s.azimuths},
+                            {"bins", s.bins},
+                            {"detections", s.detections}});
+      total += s.detections;
+    }
+    j["detections"] = total;
+    std::cout << j.dump(2) << "\n";
+    return;
+  }
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    const ScanSummary& s = summaries[i];
+    std::cout << o.inputs[i] << ": " << s.azimuths << " x " << s.bins << " " << s.dtype << ", "
+              << describe(config) << " on " << backend << " (" << batch.threads()
+              << " threads): " << s.detections << " detections\n";
   }
 }
 
@@ -86,7 +200,9 @@ void run_detect(const DetectCommand& o) {
   io::ScanReadOptions read;
   read.format = io::parse_scan_format(o.format);
   read.resolution_m = o.resolution;
-  const io::AnyScan scan = io::read_scan(o.input, read);
+  check_threads_option(o.threads);
+  if (o.inputs.size() > 1) return run_batch(o, config, read);
+  const io::AnyScan scan = io::read_scan(o.inputs.front(), read);
   if (const auto* u8 = std::get_if<ScanU8>(&scan))
     run_on(o, config, *u8, "uint8");
   else
@@ -97,8 +213,10 @@ void run_detect(const DetectCommand& o) {
 
 void add_detect_command(CLI::App& app) {
   auto o = std::make_shared<DetectCommand>();
-  auto* cmd = app.add_subcommand("detect", "Detect targets in one scan (Oxford radar PNG or .npy)");
-  cmd->add_option("INPUT", o->input, "Scan file")->required();
+  auto* cmd = app.add_subcommand("detect",
+                                 "Detect targets in one or more scans (Oxford radar PNG or .npy)");
+  cmd->add_option("INPUT", o->inputs, "Scan files; several run in parallel (one summary each)")
+      ->required();
   cmd->add_option("--format", o->format, "auto | oxford | npy")->capture_default_str();
   cmd->add_option("--resolution", o->resolution, "Metres per range bin")->capture_default_str();
   cmd->add_option("--backend", o->backend, "Backend to use [default: BFAR_BACKEND or the best]");
@@ -107,6 +225,8 @@ void add_detect_command(CLI::App& app) {
   cmd->add_option("--out-points", o->out_points, "Write the detections as CSV");
   cmd->add_option("--out-threshold", o->out_threshold, "Write the float32 threshold map as .npy");
   cmd->add_option("--out-noise", o->out_noise, "Write the float32 noise-estimate map as .npy");
+  cmd->add_option("--threads", o->threads,
+                  "Threads for several INPUTs [default: 0 = BFAR_THREADS or all cores]");
   cmd->add_flag("--json", o->json, "Print a JSON summary");
   cmd->callback([o] { run_detect(*o); });
 }

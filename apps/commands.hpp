@@ -11,5 +11,6 @@ void add_backends_command(CLI::App& app);
 void add_pfa_command(CLI::App& app);
 void add_detect_command(CLI::App& app);
 void add_demo_command(CLI::App& app);
+void add_bench_command(CLI::App& app);
 
 }  // namespace bfar::cli

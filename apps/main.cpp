@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   bfar::cli::add_pfa_command(app);
   bfar::cli::add_detect_command(app);
   bfar::cli::add_demo_command(app);
+  bfar::cli::add_bench_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Error& e) {

@@ -235,3 +235,97 @@ TEST(Cli, DemoMeasuredFalseAlarmsMatchThePrediction) {
 }
 
 }  // namespace
+
+// --- several inputs (BatchDetector) --------------------------------------------
+namespace {
+
+/// Writes three scans of different sizes and element types; returns their paths.
+std::vector<fs::path> write_three_scans(const fs::path& dir) {
+  const bfar::ScanU8 a = test_scan();
+  bfar::ScanU8 b = bfar::ScanU8::zeros(5, 410);
+  for (std::size_t i = 0; i < b.data.size(); ++i)
+    b.data[i] = static_cast<std::uint8_t>((i * 13) % 31 + (i % 70 == 0 ? 150 : 0));
+  std::vector<float> c(a.data.begin(), a.data.end());
+  for (std::size_t i = 0; i < c.size(); ++i) c[i] += 0.25f * static_cast<float>(i % 4);
+  const std::vector<fs::path> paths = {dir / "a.npy", dir / "b.npy", dir / "c.npy"};
+  bfar::io::write_npy(paths[0], a.data.data(), a.azimuths, a.bins);
+  bfar::io::write_npy(paths[1], b.data.data(), b.azimuths, b.bins);
+  bfar::io::write_npy(paths[2], c.data(), a.azimuths, a.bins);
+  return paths;
+}
+
+TEST(Cli, DetectSeveralInputsMatchesSingleRuns) {
+  const fs::path dir = scratch("batch");
+  const std::vector<fs::path> paths = write_three_scans(dir);
+  const std::string options = " --train 8 --guard 1 --scale 1.5 --offset 10 --json";
+  std::string inputs;
+  for (const fs::path& p : paths) inputs += " " + p.string();
+
+  const Result r = bfar("detect" + inputs + " --threads 2" + options);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = r.json();
+  EXPECT_EQ(j["threads"], 2);
+  ASSERT_EQ(j["scans"].size(), paths.size()) << r.out;
+  std::size_t total = 0;
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    const Result single = bfar("detect " + paths[i].string() + options);
+    ASSERT_EQ(single.status, 0) << single.err;
+    const auto s = single.json();
+    EXPECT_EQ(s["threads"], 1);
+    const auto& scan = j["scans"][i];
+    EXPECT_EQ(scan["input"], paths[i].string());
+    EXPECT_EQ(scan["azimuths"], s["azimuths"]);
+    EXPECT_EQ(scan["bins"], s["bins"]);
+    EXPECT_EQ(scan["detections"], s["detections"]) << paths[i];
+    EXPECT_EQ(j["backend"], s["backend"]);
+    total += s["detections"].get<std::size_t>();
+  }
+  EXPECT_GT(total, 0u);
+  EXPECT_EQ(j["detections"], total);
+
+  // Without --json: one line per scan, in input order.
+  const Result text = bfar("detect" + inputs + " --threads 2 --train 8 --guard 1");
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_EQ(std::count(text.out.begin(), text.out.end(), '\n'), 3) << text.out;
+  EXPECT_EQ(text.out.rfind(paths[0].string() + ": 8 x 300 uint8", 0), 0u) << text.out;
+  EXPECT_NE(text.out.find(paths[2].string() + ": 8 x 300 float32"), std::string::npos) << text.out;
+}
+
+TEST(Cli, DetectPerScanOutputsNeedASingleInput) {
+  const fs::path dir = scratch("batch-outputs");
+  const std::vector<fs::path> paths = write_three_scans(dir);
+  const std::string two = paths[0].string() + " " + paths[1].string();
+  const fs::path mask = dir / "mask.npy";
+
+  Result r = bfar("detect " + two + " --out-mask " + mask.string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(r.err_lines(), 1) << r.err;
+  EXPECT_NE(r.err.find("--out-mask needs a single INPUT"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(mask));
+
+  r = bfar("detect " + two + " --out-points " + (dir / "p.csv").string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("--out-points needs a single INPUT"), std::string::npos) << r.err;
+}
+
+TEST(Cli, DetectThreadErrorsNameTheirSource) {
+  const fs::path dir = scratch("batch-threads");
+  const std::vector<fs::path> paths = write_three_scans(dir);
+  const std::string two = paths[0].string() + " " + paths[1].string();
+
+  Result r = bfar("detect " + two + " --threads -1");
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(r.err_lines(), 1) << r.err;
+  EXPECT_NE(r.err.find("--threads = -1"), std::string::npos) << r.err;
+
+  r = bfar("detect " + two, "BFAR_THREADS=many");
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(r.err_lines(), 1) << r.err;
+  EXPECT_NE(r.err.find("BFAR_THREADS = many"), std::string::npos) << r.err;
+
+  r = bfar("detect " + two + " --json", "BFAR_THREADS=3");  // the variable sets the default
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.json()["threads"], 3);
+}
+
+}  // namespace

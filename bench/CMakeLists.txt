@@ -1,0 +1,13 @@
+# Benchmark cases shared by the Google Benchmark suites and `bfar bench`.
+find_package(benchmark REQUIRED)
+bfar_library(bench SOURCES
+  bench_cases.cpp
+  DEPS bfar::cpu bfar::kernels benchmark::benchmark)
+add_executable(bfar_benchmarks benchmarks_main.cpp)
+target_link_libraries(bfar_benchmarks PRIVATE bfar::bench)
+bfar_target_defaults(bfar_benchmarks)
+
+# Record the build flags in the benchmark's machine description.
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _bfar_build_type)
+target_compile_definitions(bfar_bench PRIVATE
+  "BFAR_BENCH_BUILD=\"${CMAKE_BUILD_TYPE}: ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bfar_build_type}} $<JOIN:$<TARGET_PROPERTY:bfar_bench,COMPILE_OPTIONS>, >\"")
