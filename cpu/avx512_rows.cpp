@@ -6,7 +6,7 @@
 #include "bfar/cpu/row_ops.hpp"
 
 #pragma GCC push_options
-#pragma GCC target("avx512f,avx512bw,avx2,bmi2")
+#pragma GCC target("avx512f,avx512bw,avx2,bmi,bmi2,popcnt")
 // GCC 12's AVX-512 headers trip -W(maybe-)uninitialized on their own
 // _mm512_undefined_*() placeholders (GCC bug 105593).
 #pragma GCC diagnostic push
@@ -34,6 +34,17 @@ void prefix_u16(const std::uint8_t* x, std::size_t n, std::uint16_t* p) {
   const __m512i last = _mm512_set1_epi16(31);
   __m512i carry = _mm512_setzero_si512();
   std::size_t i = 0;
+  // Two blocks per step: their in-register scans are independent, so their
+  // permute latencies overlap; only the carry runs from block to block.
+  for (; i + 64 <= n; i += 64) {
+    const __m512i a = scan_u16(_mm512_cvtepu8_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(x + i))));
+    const __m512i b = scan_u16(_mm512_cvtepu8_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(x + i + 32))));
+    const __m512i sa = _mm512_add_epi16(a, carry);
+    const __m512i sb = _mm512_add_epi16(b, _mm512_permutexvar_epi16(last, sa));
+    _mm512_storeu_si512(p + i + 1, sa);
+    _mm512_storeu_si512(p + i + 33, sb);
+    carry = _mm512_permutexvar_epi16(last, sb);
+  }
   for (; i + 32 <= n; i += 32) {
     const __m512i v = _mm512_cvtepu8_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(x + i)));
     const __m512i s = _mm512_add_epi16(scan_u16(v), carry);
@@ -120,10 +131,16 @@ struct Q256 {
   }
 };
 
-// count + 1 in every byte lane whose cell at `at` is <= level.
+// Below this many candidates in a block of 64 cells, counting each
+// candidate's window on its own is cheaper than the 64-lane count (measured:
+// about 12 instructions per candidate against about 200 per block).
+constexpr int kSparseCandidates = 14;
+
+// count + 1 in every byte lane whose cell at `at` is <= level: a compare
+// into a mask register and one merge-masked add.
 inline __m512i tally(__m512i level, __m512i count, const std::uint8_t* at) {
-  return _mm512_sub_epi8(count,
-                         _mm512_movm_epi8(_mm512_cmple_epu8_mask(_mm512_loadu_si512(at), level)));
+  return _mm512_mask_add_epi8(count, _mm512_cmple_epu8_mask(_mm512_loadu_si512(at), level), count,
+                              _mm512_set1_epi8(1));
 }
 
 std::size_t rank_test_u8(const std::uint8_t* x, std::size_t lo, std::size_t hi, int train,
@@ -134,6 +151,9 @@ std::size_t rank_test_u8(const std::uint8_t* x, std::size_t lo, std::size_t hi, 
   const __m512i one = _mm512_set1_epi8(1);
   const __m512i need = _mm512_set1_epi8(static_cast<char>(rank));
   const __m512i floor = _mm512_set1_epi8(static_cast<char>(never_max < 0 ? 0 : never_max));
+  // The per-candidate path loads one side in one register: train <= 64.
+  const bool sparse_ok = t <= 64;
+  const __mmask64 side = t >= 64 ? ~__mmask64{0} : (__mmask64{1} << t) - 1;
   std::size_t i = lo;
   for (; i < hi; i += 64) {
     if (i + 64 > hi) {  // one overlapping vector instead of a scalar tail
@@ -141,9 +161,26 @@ std::size_t rank_test_u8(const std::uint8_t* x, std::size_t lo, std::size_t hi, 
       i = hi - 64;
     }
     const __m512i cut = _mm512_loadu_si512(x + i);
+    const __mmask64 candidates = never_max >= 0 ? _mm512_cmpgt_epu8_mask(cut, floor) : ~__mmask64{0};
+    if (sparse_ok && _mm_popcnt_u64(candidates) <= kSparseCandidates) {
+      // Few cells can be detections at all: count their windows one by one
+      // with masked loads (one side of up to 64 cells per load) and popcounts.
+      _mm512_storeu_si512(mask + i, _mm512_setzero_si512());
+      for (__mmask64 c = candidates; c != 0; c &= c - 1) {
+        const std::size_t k = i + static_cast<std::size_t>(_tzcnt_u64(c));
+        const __m512i level = _mm512_set1_epi8(static_cast<char>(q[x[k]]));
+        const __mmask64 below =
+            _mm512_mask_cmple_epu8_mask(side, _mm512_maskz_loadu_epi8(side, x + k - g - t), level);
+        const __mmask64 below_right =
+            _mm512_mask_cmple_epu8_mask(side, _mm512_maskz_loadu_epi8(side, x + k + g + 1), level);
+        mask[k] = static_cast<std::uint8_t>(
+            static_cast<int>(_mm_popcnt_u64(below) + _mm_popcnt_u64(below_right)) >= rank);
+      }
+      continue;
+    }
     const __m512i level = lookup(cut);
     // Four independent counts (each side split in two) in registers, so the
-    // additions are not one serial chain; a 0xFF byte from movm is -1.
+    // additions are not one serial chain.
     __m512i c0 = _mm512_setzero_si512(), c1 = c0, c2 = c0, c3 = c0;
     const std::uint8_t* left = x + i - g - t;
     const std::uint8_t* right = x + i + g + 1;
@@ -159,8 +196,7 @@ std::size_t rank_test_u8(const std::uint8_t* x, std::size_t lo, std::size_t hi, 
       c2 = tally(level, c2, right + j);
     }
     const __m512i total = _mm512_add_epi8(_mm512_add_epi8(c0, c1), _mm512_add_epi8(c2, c3));
-    __mmask64 hit = _mm512_cmpge_epu8_mask(total, need);
-    if (never_max >= 0) hit &= _mm512_cmpgt_epu8_mask(cut, floor);
+    const __mmask64 hit = _mm512_cmpge_epu8_mask(total, need) & candidates;
     _mm512_storeu_si512(mask + i, _mm512_maskz_mov_epi8(hit, one));
   }
   return i;

@@ -403,24 +403,33 @@ class SimdKernel final : public Kernel {
 
   // ---- output --------------------------------------------------------------------
 
+  // Points from the 0/1 mask bytes of bins [g0, g1), in bin order: 32 bytes
+  // are skipped at once when empty; in a word each set byte is a single bit
+  // (bit 8k), so its set bits are visited without a branch per byte.
   template <class T>
   static void emit(std::size_t a, const T* x, std::size_t g0, std::size_t g1,
                    const std::uint8_t* mask, Detections& out) {
+    const auto push = [&](std::size_t i) {
+      out.points.push_back({static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(i),
+                            static_cast<float>(x[i])});
+    };
     std::size_t i = g0;
-    while (i < g1) {
-      if (i + 8 <= g1) {  // skip empty stretches eight cells at a time
-        std::uint64_t word;
-        std::memcpy(&word, mask + i, 8);
-        if (word == 0) {
-          i += 8;
-          continue;
-        }
-      }
-      if (mask[i])
-        out.points.push_back({static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(i),
-                              static_cast<float>(x[i])});
-      ++i;
+    for (; i + 32 <= g1; i += 32) {
+      std::uint64_t words[4];
+      std::memcpy(words, mask + i, 32);
+      if ((words[0] | words[1] | words[2] | words[3]) == 0) continue;  // the common case
+      for (std::size_t k = 0; k < 4; ++k)
+        for (std::uint64_t word = words[k]; word != 0; word &= word - 1)
+          push(i + 8 * k + static_cast<std::size_t>(__builtin_ctzll(word) >> 3));
     }
+    for (; i + 8 <= g1; i += 8) {
+      std::uint64_t word;
+      std::memcpy(&word, mask + i, 8);
+      for (; word != 0; word &= word - 1)
+        push(i + static_cast<std::size_t>(__builtin_ctzll(word) >> 3));
+    }
+    for (; i < g1; ++i)
+      if (mask[i]) push(i);
   }
 
   DetectorConfig c_;
