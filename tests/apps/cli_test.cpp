@@ -329,3 +329,25 @@ TEST(Cli, DetectThreadErrorsNameTheirSource) {
 }
 
 }  // namespace
+
+namespace {
+
+// Every supported backend forced through BFAR_BACKEND (on an AVX-512 machine
+// this runs the AVX2 fallback path) gives the oracle's detections.
+TEST(Cli, ForcedBackendsAgreeWithScalar) {
+  const fs::path dir = scratch("forced");
+  const bfar::ScanU8 scan = test_scan();
+  bfar::io::write_npy(dir / "scan.npy", scan.data.data(), scan.azimuths, scan.bins);
+  const std::string args = "detect " + (dir / "scan.npy").string() + " --train 6 --offset 5 --json";
+  const Result scalar = bfar(args, "BFAR_BACKEND=scalar");
+  ASSERT_EQ(scalar.status, 0) << scalar.err;
+  const auto listed = bfar("backends --json").json();
+  for (const auto& name : listed["supported"]) {
+    const Result r = bfar(args, "BFAR_BACKEND=" + name.get<std::string>());
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.json()["backend"], name);
+    EXPECT_EQ(r.json()["detections"], scalar.json()["detections"]) << name;
+  }
+}
+
+}  // namespace
