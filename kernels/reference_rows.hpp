@@ -38,26 +38,11 @@ inline double threshold_of(const DetectorConfig& c, double z) {
   }
 }
 
-// One row of a uint8 scan in a fixed-point domain. Window sums come from
-// modular 64-bit prefix sums, which are exact (domain.hpp).
-class RowU8 {
+// The cells of one uint8 row in a fixed-point domain: what RowU8 and
+// RowU8Direct share (everything but the window sums).
+class RowU8Cells {
  public:
-  RowU8(const DomainTable& table, std::vector<std::uint64_t>& prefix) : t_(table), prefix_(prefix) {}
-
-  void load(const std::uint8_t* row, std::size_t bins) {
-    row_ = row;
-    prefix_.resize(bins + 1);
-    prefix_[0] = 0;
-    for (std::size_t i = 0; i < bins; ++i) prefix_[i + 1] = prefix_[i] + t_.fixed[row[i]];
-  }
   double value(std::size_t i) const { return t_.value[row_[i]]; }
-  float stored(std::size_t i) const { return static_cast<float>(row_[i]); }
-  int rank_key(std::size_t i) const { return row_[i]; }
-  // Mean of the cells [b1, e1) and [b2, e2): the exact sum times c_m.
-  double mean(std::size_t b1, std::size_t e1, std::size_t b2, std::size_t e2) const {
-    const std::uint64_t sum = (prefix_[e1] - prefix_[b1]) + (prefix_[e2] - prefix_[b2]);
-    return static_cast<double>(sum) * mean_factor(t_, (e1 - b1) + (e2 - b2));
-  }
   // Mean of the sorted window cells [lo, hi) (TM): exact fixed-point sum.
   double sorted_mean(const std::vector<std::uint8_t>& sorted, std::size_t lo, std::size_t hi) const {
     std::uint64_t sum = 0;
@@ -73,42 +58,50 @@ class RowU8 {
     out.insert(out.end(), row_ + w.right_begin, row_ + w.right_end);
   }
 
- private:
+ protected:
+  RowU8Cells(const DomainTable& table, const std::uint8_t* row) : t_(table), row_(row) {}
+
   const DomainTable& t_;
+  const std::uint8_t* row_;
+};
+
+// One row of a uint8 scan in a fixed-point domain. Window sums come from
+// modular 64-bit prefix sums, which are exact (domain.hpp).
+class RowU8 : public RowU8Cells {
+ public:
+  RowU8(const DomainTable& table, std::vector<std::uint64_t>& prefix)
+      : RowU8Cells(table, nullptr), prefix_(prefix) {}
+
+  void load(const std::uint8_t* row, std::size_t bins) {
+    row_ = row;
+    prefix_.resize(bins + 1);
+    prefix_[0] = 0;
+    for (std::size_t i = 0; i < bins; ++i) prefix_[i + 1] = prefix_[i] + t_.fixed[row[i]];
+  }
+  float stored(std::size_t i) const { return static_cast<float>(row_[i]); }
+  int rank_key(std::size_t i) const { return row_[i]; }
+  // Mean of the cells [b1, e1) and [b2, e2): the exact sum times c_m.
+  double mean(std::size_t b1, std::size_t e1, std::size_t b2, std::size_t e2) const {
+    const std::uint64_t sum = (prefix_[e1] - prefix_[b1]) + (prefix_[e2] - prefix_[b2]);
+    return static_cast<double>(sum) * mean_factor(t_, (e1 - b1) + (e2 - b2));
+  }
+
+ private:
   std::vector<std::uint64_t>& prefix_;
-  const std::uint8_t* row_ = nullptr;
 };
 
 // A uint8 row without prefix sums: window sums are summed directly, giving
 // the same exact integers as RowU8. For backends that evaluate only a few
 // cells of a row with the reference arithmetic (the range ends).
-class RowU8Direct {
+class RowU8Direct : public RowU8Cells {
  public:
-  RowU8Direct(const DomainTable& table, const std::uint8_t* row) : t_(table), row_(row) {}
-  double value(std::size_t i) const { return t_.value[row_[i]]; }
+  RowU8Direct(const DomainTable& table, const std::uint8_t* row) : RowU8Cells(table, row) {}
   double mean(std::size_t b1, std::size_t e1, std::size_t b2, std::size_t e2) const {
     std::uint64_t sum = 0;
     for (std::size_t i = b1; i < e1; ++i) sum += t_.fixed[row_[i]];
     for (std::size_t i = b2; i < e2; ++i) sum += t_.fixed[row_[i]];
     return static_cast<double>(sum) * mean_factor(t_, (e1 - b1) + (e2 - b2));
   }
-  double sorted_mean(const std::vector<std::uint8_t>& sorted, std::size_t lo, std::size_t hi) const {
-    std::uint64_t sum = 0;
-    for (std::size_t j = lo; j < hi; ++j) sum += t_.fixed[sorted[j]];
-    return static_cast<double>(sum) * mean_factor(t_, hi - lo);
-  }
-  double sorted_value(const std::vector<std::uint8_t>& sorted, std::size_t j) const {
-    return t_.value[sorted[j]];
-  }
-  void gather(const WindowRanges& w, std::vector<std::uint8_t>& out) const {
-    out.clear();
-    out.insert(out.end(), row_ + w.left_begin, row_ + w.left_end);
-    out.insert(out.end(), row_ + w.right_begin, row_ + w.right_end);
-  }
-
- private:
-  const DomainTable& t_;
-  const std::uint8_t* row_;
 };
 
 // One row of a float scan, mapped to the domain in double. Window sums are
