@@ -6,6 +6,9 @@
 
 #include "bfar/apps/commands.hpp"
 #include "bfar/kernels/registry.hpp"
+#if BFAR_HAVE_OPENCL
+#include "bfar/opencl/opencl_backend.hpp"
+#endif
 
 namespace bfar::cli {
 
@@ -25,6 +28,17 @@ void add_backends_command(CLI::App& app) {
                                    {"supported", b->supported()}});
         if (b->supported()) out["supported"].push_back(std::string(b->name()));
       }
+#if BFAR_HAVE_OPENCL
+      // What BFAR_OPENCL_DEVICE can name: "index" counts over all platforms.
+      nlohmann::json platforms = nlohmann::json::array();
+      for (const auto& p : opencl::platforms()) {
+        nlohmann::json devices = nlohmann::json::array();
+        for (const auto& d : p.devices)
+          devices.push_back({{"index", d.index}, {"name", d.name}, {"type", d.type}});
+        platforms.push_back({{"name", p.name}, {"devices", devices}});
+      }
+      out["opencl"] = {{"platforms", platforms}};
+#endif
       std::cout << out.dump(2) << "\n";
       return;
     }

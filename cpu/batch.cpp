@@ -15,6 +15,7 @@
 #include <limits>
 #include <string>
 #include <system_error>
+#include <type_traits>
 
 #include "bfar/kernels/error.hpp"
 #include "bfar/kernels/registry.hpp"
@@ -109,8 +110,13 @@ struct BatchDetector::Impl {
         bounds(static_cast<std::size_t>(threads) + 1),
         failures(static_cast<std::size_t>(threads)),
         arena(arena_concurrency(threads)) {
-    detectors.reserve(static_cast<std::size_t>(threads));
-    for (int t = 0; t < threads; ++t) detectors.emplace_back(config, backend, request);
+    // A device backend takes the whole batch in one call of one kernel
+    // (Kernel::run_batch: one launch over all scans); its own queue keeps
+    // the device busy, so CPU threads would only compete for it.
+    device = backend.name() == "opencl";
+    const int count = device ? 1 : threads;
+    detectors.reserve(static_cast<std::size_t>(count));
+    for (int t = 0; t < count; ++t) detectors.emplace_back(config, backend, request);
     // Creates the arena now rather than inside the first detect().
     arena.initialize();
   }
@@ -118,6 +124,10 @@ struct BatchDetector::Impl {
   template <class T>
   void detect(std::span<const ScanView<T>> scans, std::vector<Detections>& outs) {
     outs.resize(scans.size());
+    if (device) {
+      detect_on_device(scans, outs);
+      return;
+    }
     split_into_runs(scans, bounds);
     std::fill(failures.begin(), failures.end(), Failure{});
     first_failure.store(kNoScan, std::memory_order_relaxed);
@@ -132,6 +142,22 @@ struct BatchDetector::Impl {
           tbb::static_partitioner());
     });
     rethrow_first_failure();
+  }
+
+  /// The device path: every view checked in order (so the lowest failing
+  /// scan is the one reported, as on the CPU path), then one run_batch.
+  template <class T>
+  void detect_on_device(std::span<const ScanView<T>> scans, std::vector<Detections>& outs) {
+    for (std::size_t i = 0; i < scans.size(); ++i) {
+      try {
+        validate_view(scans[i]);
+        if constexpr (std::is_same_v<T, float>) check_finite(scans[i]);
+      } catch (...) {
+        rethrow_for_scan(std::current_exception(), i);
+      }
+    }
+    Detector& d = detectors.front();
+    d.kernel().run_batch(scans, d.request(), std::span<Detections>(outs));
   }
 
   /// Runs the scans of run `r`, stopping at its first failure, or as soon as a
@@ -164,7 +190,8 @@ struct BatchDetector::Impl {
   }
 
   int threads;
-  std::vector<Detector> detectors;  ///< one per run
+  bool device = false;              ///< one run_batch per batch, no thread split
+  std::vector<Detector> detectors;  ///< one per run (one on a device)
   std::vector<std::size_t> bounds;  ///< threads + 1 run boundaries
   std::vector<Failure> failures;    ///< one per run
   std::atomic<std::size_t> first_failure{kNoScan};

@@ -35,6 +35,11 @@
 //   exception types (std::bad_alloc, ...) propagate unchanged. Scans after a
 //   failure may or may not have been processed; outs[i] is then unspecified
 //   for every i, but stays valid for reuse.
+// - Device backends (opencl): the whole batch goes to one Kernel::run_batch
+//   call (one launch over all scans' rows) of a single Detector instead of
+//   the thread split; threads() is still what was asked, and results are the
+//   same as Detector's scan by scan. Views are checked in order first, so the
+//   error contract above holds unchanged.
 // - Not thread-safe: one detect() at a time per BatchDetector.
 #pragma once
 

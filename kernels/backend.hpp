@@ -6,7 +6,9 @@
 // a given size it runs further scans of that size without allocating.
 #pragma once
 
+#include <cstddef>
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -23,6 +25,18 @@ class Kernel {
   /// (validate_view, and check_finite for float scans).
   virtual void run(const ScanViewU8& scan, const OutputRequest& request, Detections& out) = 0;
   virtual void run(const ScanViewF32& scan, const OutputRequest& request, Detections& out) = 0;
+
+  /// Detects scans[i] into outs[i] (outs.size() == scans.size()), every view
+  /// validated as for run(). The default runs them one by one; a device
+  /// backend overrides it to process a whole batch per launch.
+  virtual void run_batch(std::span<const ScanViewU8> scans, const OutputRequest& request,
+                         std::span<Detections> outs) {
+    for (std::size_t i = 0; i < scans.size(); ++i) run(scans[i], request, outs[i]);
+  }
+  virtual void run_batch(std::span<const ScanViewF32> scans, const OutputRequest& request,
+                         std::span<Detections> outs) {
+    for (std::size_t i = 0; i < scans.size(); ++i) run(scans[i], request, outs[i]);
+  }
 };
 
 class Backend {
@@ -34,6 +48,9 @@ class Backend {
   virtual std::string describe() const = 0;
   /// Whether this machine can run it (CPU features, a device present).
   virtual bool supported() const noexcept = 0;
+  /// Why supported() is false (a missing device, a bad device choice), for
+  /// error messages; empty when there is nothing more to say.
+  virtual std::string unsupported_reason() const { return {}; }
   /// A kernel for `config`, which must already be valid.
   virtual std::unique_ptr<Kernel> make_kernel(const DetectorConfig& config) const = 0;
 };

@@ -8,6 +8,9 @@
 #if BFAR_HAVE_SIMD
 #include "bfar/cpu/simd_backends.hpp"
 #endif
+#if BFAR_HAVE_OPENCL
+#include "bfar/opencl/opencl_backend.hpp"
+#endif
 
 namespace bfar {
 namespace {
@@ -37,13 +40,18 @@ const Backend& select_backend(std::string_view forced) {
 }
 
 std::span<const Backend* const> compiled_backends() {
-  // Best first.
+  // Best CPU backend first; device backends only when named.
   static const auto backends = std::to_array<const Backend*>({
 #if BFAR_HAVE_SIMD
       &cpu::avx512_backend(),
       &cpu::avx2_backend(),
 #endif
       &scalar_backend(),
+#if BFAR_HAVE_OPENCL
+      // After scalar on purpose: selection takes the first supported backend,
+      // and a device backend must never be picked for single scans unasked.
+      &opencl::opencl_backend(),
+#endif
   });
   return backends;
 }
@@ -51,10 +59,13 @@ std::span<const Backend* const> compiled_backends() {
 const Backend& find_backend(std::string_view name) {
   for (const Backend* b : compiled_backends()) {
     if (b->name() != name) continue;
-    if (!b->supported())
+    if (!b->supported()) {
+      const std::string reason = b->unsupported_reason();
       throw BackendError("backend '" + std::string(name) +
-                         "' is compiled in but not supported on this machine; available: " +
-                         list_of(compiled_backends()));
+                         "' is compiled in but not supported on this machine" +
+                         (reason.empty() ? "" : " (" + reason + ")") +
+                         "; available: " + list_of(compiled_backends()));
+    }
     return *b;
   }
   throw BackendError("unknown backend '" + std::string(name) +

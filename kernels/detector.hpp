@@ -36,6 +36,9 @@ class Detector {
   const DetectorConfig& config() const noexcept { return config_; }
   const Backend& backend() const noexcept { return *backend_; }
   const OutputRequest& request() const noexcept { return request_; }
+  /// The backend's kernel, for callers that validate views themselves and
+  /// hand it whole batches (BatchDetector on a device backend).
+  Kernel& kernel() noexcept { return *kernel_; }
 
  private:
   DetectorConfig config_;

@@ -6,9 +6,11 @@ BFAR_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 BFAR_BUILD=${BFAR_BUILD:-$BFAR_ROOT/build}
 
 # Debian packages: compiler and CMake, libpng, CLI11, nlohmann-json, oneTBB,
-# GoogleTest and Google Benchmark.
+# GoogleTest and Google Benchmark, and OpenCL (the ICD loader and headers, and
+# PoCL as the CPU device that tests and CI run the OpenCL backend on).
 BFAR_PACKAGES=(g++ cmake make libpng-dev libcli11-dev nlohmann-json3-dev libtbb-dev libgtest-dev
-               libbenchmark-dev)
+               libbenchmark-dev pocl-opencl-icd ocl-icd-opencl-dev opencl-headers
+               opencl-clhpp-headers clinfo)
 
 bfar_install_packages() {
   local missing=() pkg

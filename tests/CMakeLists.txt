@@ -21,6 +21,14 @@ bfar_test(threshold_math_tests
   SOURCES kernels/threshold_math_test.cpp kernels/monte_carlo_test.cpp
   DEPS bfar::kernels)
 bfar_test(cpu_tests SOURCES cpu/batch_test.cpp DEPS bfar::cpu)
+if(BFAR_HAVE_OPENCL)
+  bfar_test(opencl_tests SOURCES opencl/opencl_test.cpp DEPS bfar::kernels)
+endif()
+# Always registered: with BFAR_REQUIRE_OPENCL=1 (scripts/test) a build without
+# the OpenCL backend fails here instead of passing CI silently.
+add_test(NAME opencl_backend_built
+         COMMAND ${CMAKE_COMMAND} -DHAVE_OPENCL=${BFAR_HAVE_OPENCL}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/opencl/require_opencl.cmake)
 bfar_test(io_tests
   SOURCES io/npy_test.cpp io/oxford_png_test.cpp io/scan_file_test.cpp
   DEPS bfar::io)

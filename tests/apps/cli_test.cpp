@@ -82,11 +82,47 @@ TEST(Cli, BackendsJson) {
   const Result r = bfar("backends --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = r.json();
-  EXPECT_EQ(j["compiled"].back()["name"], "scalar");
-  EXPECT_TRUE(j["compiled"].back()["supported"].get<bool>());
+  // scalar is the last CPU backend; only device backends (used when named) follow it.
+  auto last_cpu = j["compiled"].size() - 1;
+  while (last_cpu > 0 && j["compiled"][last_cpu]["name"] == "opencl") --last_cpu;
+  EXPECT_EQ(j["compiled"][last_cpu]["name"], "scalar");
+  EXPECT_TRUE(j["compiled"][last_cpu]["supported"].get<bool>());
   EXPECT_FALSE(j["active"].get<std::string>().empty());
+  EXPECT_NE(j["active"], "opencl");
   EXPECT_EQ(bfar("backends --json", "BFAR_BACKEND=scalar").json()["active"], "scalar");
+#if BFAR_HAVE_OPENCL
+  ASSERT_TRUE(j.contains("opencl")) << r.out;
+  EXPECT_TRUE(j["opencl"]["platforms"].is_array());
+#endif
 }
+
+#if BFAR_HAVE_OPENCL
+// BFAR_OPENCL_DEVICE is read once per process: each case runs its own bfar.
+TEST(Cli, OpenClDeviceChosenByIndexOrNameSubstring) {
+  const auto platforms = bfar("backends --json").json()["opencl"]["platforms"];
+  if (platforms.empty() || platforms[0]["devices"].empty()) GTEST_SKIP() << "no OpenCL device";
+  const std::string name = platforms[0]["devices"][0]["name"];
+  const auto by_index = bfar("backends --json", "BFAR_BACKEND=opencl BFAR_OPENCL_DEVICE=0");
+  ASSERT_EQ(by_index.status, 0) << by_index.err;
+  EXPECT_EQ(by_index.json()["active"], "opencl");
+  std::string part = name.substr(0, std::min<std::size_t>(name.size(), 6));
+  for (char& c : part) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  if (part.find_first_of("'\"$ `\\") != std::string::npos) GTEST_SKIP() << "name needs quoting";
+  const auto by_name =
+      bfar("backends --json", "BFAR_BACKEND=opencl BFAR_OPENCL_DEVICE='" + part + "'");
+  ASSERT_EQ(by_name.status, 0) << by_name.err;
+  const auto compiled = by_name.json()["compiled"];
+  EXPECT_NE(compiled.back()["description"].get<std::string>().find(name), std::string::npos);
+}
+
+TEST(Cli, MissingOpenClDeviceIsAnErrorListingTheDevices) {
+  const Result r = bfar("backends", "BFAR_BACKEND=opencl BFAR_OPENCL_DEVICE=no-such-gpu");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("BFAR_BACKEND: backend 'opencl'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("BFAR_OPENCL_DEVICE='no-such-gpu'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("OpenCL devices: "), std::string::npos) << r.err;
+}
+#endif
 
 TEST(Cli, UnknownForcedBackendIsAnError) {
   const Result r = bfar("backends", "BFAR_BACKEND=warp-drive");

@@ -8,10 +8,13 @@
 namespace bfar {
 namespace {
 
-TEST(Registry, ScalarIsCompiledSupportedAndLast) {
+TEST(Registry, ScalarIsCompiledSupportedAndTheLastCpuBackend) {
   const auto backends = compiled_backends();
   ASSERT_FALSE(backends.empty());
-  EXPECT_EQ(backends.back()->name(), "scalar");
+  // Only device backends (opencl), which are used when named, follow scalar.
+  std::size_t last_cpu = backends.size() - 1;
+  while (last_cpu > 0 && backends[last_cpu]->name() == "opencl") --last_cpu;
+  EXPECT_EQ(backends[last_cpu]->name(), "scalar");
   EXPECT_TRUE(scalar_backend().supported());
   EXPECT_EQ(&find_backend("scalar"), &scalar_backend());
 }
@@ -40,6 +43,10 @@ TEST(Registry, SelectionHonoursAForcedNameAndNeverFallsBack) {
     EXPECT_EQ(std::string(e.what()).rfind("BFAR_BACKEND: unknown backend 'avx9000'", 0), 0u)
         << e.what();
   }
+}
+
+TEST(Registry, AutomaticSelectionNeverPicksADeviceBackend) {
+  EXPECT_NE(select_backend("").name(), "opencl");
 }
 
 TEST(Registry, ActiveBackendIsSupported) {

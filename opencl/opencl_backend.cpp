@@ -1,0 +1,453 @@
+// The OpenCL kernel: packs a batch of scans into device buffers, one launch
+// over all their rows, the mask back to the host, points from the mask.
+#include "bfar/opencl/opencl_backend.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstring>
+
+#include "bfar/kernels/domain.hpp"
+#include "bfar/kernels/registry.hpp"
+#include "bfar/opencl/cl_buffer.hpp"
+#include "bfar/opencl/cl_runtime.hpp"
+#include "bfar/opencl/cl_tables.hpp"
+
+namespace bfar::opencl {
+namespace {
+
+// Tested bins [begin, end): the range gate, with the reference's comparison
+// (range grows with the bin, so the gate is one interval).
+template <class T>
+std::pair<std::size_t, std::size_t> gate_of(const ScanView<T>& scan, const DetectorConfig& c) {
+  std::size_t begin = 0, end = scan.bins;
+  const auto inside = [&](std::size_t i) {
+    const double r = scan.range_of_bin(i);
+    return r >= c.min_range_m && r <= c.max_range_m;
+  };
+  while (begin < end && !inside(begin)) ++begin;
+  while (end > begin && !inside(end - 1)) --end;
+  return {begin, end};
+}
+
+double event_ms(cl_event e) {
+  cl_ulong start = 0, end = 0;
+  if (clGetEventProfilingInfo(e, CL_PROFILING_COMMAND_START, sizeof start, &start, nullptr) !=
+          CL_SUCCESS ||
+      clGetEventProfilingInfo(e, CL_PROFILING_COMMAND_END, sizeof end, &end, nullptr) != CL_SUCCESS)
+    return 0.0;
+  return static_cast<double>(end - start) * 1e-6;
+}
+
+enum class Stage { upload, kernel, download };
+
+// Events of one batch, tagged by stage; released however the call ends.
+class Events {
+ public:
+  ~Events() {
+    for (std::size_t i = 0; i < count_; ++i)
+      if (events_[i] != nullptr) clReleaseEvent(events_[i]);
+  }
+  cl_event* add(Stage stage) {
+    events_[count_] = nullptr;
+    stages_[count_] = stage;
+    return &events_[count_++];
+  }
+  /// Adds each completed event's device time to `p`.
+  void account(Profile& p) const {
+    for (std::size_t i = 0; i < count_; ++i) {
+      if (events_[i] == nullptr) continue;
+      const double ms = event_ms(events_[i]);
+      (stages_[i] == Stage::upload ? p.upload_ms
+       : stages_[i] == Stage::kernel ? p.kernel_ms : p.download_ms) += ms;
+    }
+  }
+  static constexpr std::size_t kMax = 32;
+
+ private:
+  std::array<cl_event, kMax> events_{};
+  std::array<Stage, kMax> stages_{};
+  std::size_t count_ = 0;
+};
+
+template <class T>
+void set_arg(cl_kernel k, cl_uint index, const T& value) {
+  check(clSetKernelArg(k, index, sizeof(T), &value), "clSetKernelArg");
+}
+
+class ClKernel final : public OpenClKernel {
+ public:
+  explicit ClKernel(const DetectorConfig& config)
+      : c_(config), rt_(runtime()), tables_(build_u8_tables(config)) {
+    try {
+      create();
+    } catch (...) {
+      release();  // the destructor does not run for a half-built kernel
+      throw;
+    }
+  }
+  ~ClKernel() override { release(); }
+  ClKernel(const ClKernel&) = delete;
+  ClKernel& operator=(const ClKernel&) = delete;
+
+  void run(const ScanViewU8& scan, const OutputRequest& request, Detections& out) override {
+    run_batch(std::span<const ScanViewU8>(&scan, 1), request, std::span<Detections>(&out, 1));
+  }
+  void run(const ScanViewF32& scan, const OutputRequest& request, Detections& out) override {
+    run_batch(std::span<const ScanViewF32>(&scan, 1), request, std::span<Detections>(&out, 1));
+  }
+  void run_batch(std::span<const ScanViewU8> scans, const OutputRequest& request,
+                 std::span<Detections> outs) override {
+    batch(scans, request, outs);
+  }
+  void run_batch(std::span<const ScanViewF32> scans, const OutputRequest& request,
+                 std::span<Detections> outs) override {
+    if (!rt_.fp64) {
+      // No double precision on this device: the host reference keeps results exact.
+      for (std::size_t i = 0; i < scans.size(); ++i) scalar_->run(scans[i], request, outs[i]);
+      return;
+    }
+    batch(scans, request, outs);
+  }
+
+  const Profile& last_profile() const noexcept override { return profile_; }
+  std::string device_name() const override { return rt_.device.name; }
+  bool float_on_device() const noexcept override { return rt_.fp64; }
+
+ private:
+  void create() {
+    cl_int status = CL_SUCCESS;
+    queue_ = clCreateCommandQueue(rt_.context, rt_.device.id, CL_QUEUE_PROFILING_ENABLE, &status);
+    check(status, "clCreateCommandQueue");
+    const cl_program p = program();
+    k_u8_ = clCreateKernel(p, "detect_u8", &status);
+    check(status, "clCreateKernel(detect_u8)");
+    if (rt_.fp64) {
+      k_f64_ = clCreateKernel(p, "detect_f64", &status);
+      check(status, "clCreateKernel(detect_f64)");
+    }
+    // The tables never change for this config: uploaded once.
+    const DomainTable& t = domain_table(c_.domain);
+    upload_once(fixed_, t.fixed.data(), sizeof t.fixed);
+    upload_once(limit_, tables_.limit.data(), tables_.limit.size() * sizeof(std::uint64_t));
+    upload_once(q_, tables_.q.data(), tables_.q.size() * sizeof(std::int32_t));
+    upload_once(per_n_, tables_.per_n.data(), tables_.per_n.size() * sizeof(std::int32_t));
+    scalar_ = scalar_backend().make_kernel(c_);
+  }
+
+  void release() noexcept {
+    if (k_u8_ != nullptr) clReleaseKernel(k_u8_);
+    if (k_f64_ != nullptr) clReleaseKernel(k_f64_);
+    if (queue_ != nullptr) clReleaseCommandQueue(queue_);
+    k_u8_ = k_f64_ = nullptr;
+    queue_ = nullptr;
+  }
+
+  void upload_once(DeviceBuffer& buffer, const void* data, std::size_t bytes) {
+    const cl_mem m = buffer.ensure(rt_.context, bytes, CL_MEM_READ_ONLY);
+    if (bytes > 0)
+      check(clEnqueueWriteBuffer(queue_, m, CL_TRUE, 0, bytes, data, 0, nullptr, nullptr),
+            "clEnqueueWriteBuffer(tables)");
+  }
+
+  // Host staging of one batch: rows packed without stride; row r starts at
+  // element row_off_[r] of the input and of the mask.
+  template <class T>
+  std::size_t stage(std::span<const ScanView<T>> scans) {
+    row_off_.clear();
+    row_info_.clear();
+    scan_cell_.resize(scans.size() + 1);
+    scan_row_.resize(scans.size() + 1);
+    std::size_t cells = 0;
+    for (std::size_t s = 0; s < scans.size(); ++s) {
+      scan_cell_[s] = cells;
+      scan_row_[s] = row_off_.size();
+      const auto& v = scans[s];
+      const auto [g0, g1] = gate_of(v, c_);
+      for (std::size_t a = 0; a < v.azimuths; ++a) {
+        row_off_.push_back(static_cast<cl_ulong>(cells + a * v.bins));
+        cl_uint4 info;
+        info.s[0] = static_cast<cl_uint>(v.bins);
+        info.s[1] = static_cast<cl_uint>(g0);
+        info.s[2] = static_cast<cl_uint>(g1);
+        info.s[3] = v.is_valid(a) ? 1u : 0u;
+        row_info_.push_back(info);
+      }
+      cells += v.azimuths * v.bins;
+    }
+    scan_cell_[scans.size()] = cells;
+    scan_row_[scans.size()] = row_off_.size();
+    return cells;
+  }
+
+  void pack(std::span<const ScanViewU8> scans, std::size_t s) {
+    const auto& v = scans[s];
+    for (std::size_t a = 0; a < v.azimuths; ++a)
+      if (v.is_valid(a) && v.bins > 0)
+        std::memcpy(in_u8_.data() + scan_cell_[s] + a * v.bins, v.row(a), v.bins);
+  }
+  void pack(std::span<const ScanViewF32> scans, std::size_t s) {
+    const auto& v = scans[s];
+    const bool stored = c_.detector == DetectorKind::kstrongest;
+    for (std::size_t a = 0; a < v.azimuths; ++a) {
+      if (!v.is_valid(a)) continue;
+      const float* x = v.row(a);
+      double* mapped = in_f64_.data() + scan_cell_[s] + a * v.bins;
+      for (std::size_t i = 0; i < v.bins; ++i) mapped[i] = to_domain(x[i], c_.domain);
+      if (stored && v.bins > 0)
+        std::memcpy(in_f32_.data() + scan_cell_[s] + a * v.bins, x, v.bins * sizeof(float));
+    }
+  }
+
+  // Input buffers of this element type, and the kernel's arguments.
+  std::size_t element_bytes(const ScanViewU8*) const { return 1; }
+  std::size_t element_bytes(const ScanViewF32*) const { return sizeof(double); }
+  const void* host_input(const ScanViewU8*) const { return in_u8_.data(); }
+  const void* host_input(const ScanViewF32*) const { return in_f64_.data(); }
+  void size_host(const ScanViewU8*, std::size_t cells) { in_u8_.resize(cells); }
+  void size_host(const ScanViewF32*, std::size_t cells) {
+    in_f64_.resize(cells);
+    if (c_.detector == DetectorKind::kstrongest) in_f32_.resize(cells);
+  }
+
+  cl_kernel set_args(const ScanViewU8*, cl_mem in, cl_mem mask, cl_mem off, cl_mem info) {
+    cl_kernel k = k_u8_;
+    const cl_mem fixed = fixed_.get(), limit = limit_.get(), q = q_.get(), per_n = per_n_.get();
+    set_arg(k, 0, in);
+    set_arg(k, 1, mask);
+    set_arg(k, 2, off);
+    set_arg(k, 3, info);
+    set_arg(k, 5, fixed);
+    set_arg(k, 6, limit);
+    set_arg(k, 7, q);
+    set_arg(k, 8, per_n);
+    set_arg(k, 9, static_cast<cl_int>(tables_.mode));
+    set_arg(k, 10, static_cast<cl_int>(c_.estimator));
+    set_arg(k, 11, static_cast<cl_uint>(c_.train));
+    set_arg(k, 12, static_cast<cl_uint>(c_.guard));
+    set_arg(k, 13, static_cast<cl_uint>(c_.resolved_min_train_cells()));
+    set_arg(k, 14, static_cast<cl_int>(tables_.level));
+    set_arg(k, 15, static_cast<cl_uint>(c_.k));
+    // Raw domain: fixed[x] == x, and 2*train cells of 255 fit in 32 bits.
+    set_arg(k, 16, static_cast<cl_int>(c_.domain == Domain::raw ? 1 : 0));
+    return k;
+  }
+  cl_kernel set_args(const ScanViewF32*, cl_mem in, cl_mem mask, cl_mem off, cl_mem info) {
+    cl_kernel k = k_f64_;
+    const bool kstrongest = c_.detector == DetectorKind::kstrongest;
+    const cl_mem stored = kstrongest ? in_f32_dev_.get() : in;
+    const cl_mem per_n = per_n_.get();
+    // TM sorts each window in a per-row scratch of 2*train doubles.
+    const std::size_t rows = std::max<std::size_t>(row_off_.size(), 1);
+    const std::size_t scratch_bytes = c_.uses_estimator() && c_.estimator == EstimatorKind::tm
+                                          ? rows * 2 * static_cast<std::size_t>(c_.train) * 8
+                                          : 1;
+    const cl_mem scratch = scratch_.ensure(rt_.context, scratch_bytes, CL_MEM_READ_WRITE);
+    const int mode = kstrongest ? 2 : c_.detector == DetectorKind::fixed ? 1 : 0;
+    set_arg(k, 0, in);
+    set_arg(k, 1, stored);
+    set_arg(k, 2, mask);
+    set_arg(k, 3, off);
+    set_arg(k, 4, info);
+    set_arg(k, 6, per_n);
+    set_arg(k, 7, scratch);
+    set_arg(k, 8, static_cast<cl_int>(mode));
+    set_arg(k, 9, static_cast<cl_int>(c_.detector));
+    set_arg(k, 10, static_cast<cl_int>(c_.estimator));
+    set_arg(k, 11, static_cast<cl_uint>(c_.train));
+    set_arg(k, 12, static_cast<cl_uint>(c_.guard));
+    set_arg(k, 13, static_cast<cl_uint>(c_.resolved_min_train_cells()));
+    set_arg(k, 14, static_cast<cl_double>(c_.scale));
+    set_arg(k, 15, static_cast<cl_double>(c_.offset));
+    set_arg(k, 16, static_cast<cl_double>(c_.z_min));
+    set_arg(k, 17, static_cast<cl_uint>(c_.k));
+    return k;
+  }
+  static constexpr cl_uint kRowsArg(const ScanViewU8*) { return 4; }
+  static constexpr cl_uint kRowsArg(const ScanViewF32*) { return 5; }
+
+  // One batch: the rows of all scans in one buffer, processed in up to
+  // kChunks launches on the in-order queue, each followed by a non-blocking
+  // read of its part of the mask. The host packs chunk c+1 while the device
+  // runs chunk c, and extracts the points of chunk c while the device runs
+  // the chunks after it.
+  template <class T>
+  void batch(std::span<const ScanView<T>> scans, const OutputRequest& request,
+             std::span<Detections> outs) {
+    const auto start = std::chrono::steady_clock::now();
+    const ScanView<T>* tag = nullptr;
+    const std::size_t cells = stage(scans);
+    const std::size_t rows = row_off_.size();
+    size_host(tag, cells);
+    mask_host_.resize(cells);
+    const std::size_t in_bytes = cells * element_bytes(tag);
+    const cl_mem in = in_.ensure(rt_.context, in_bytes, CL_MEM_READ_ONLY);
+    const cl_mem mask = mask_.ensure(rt_.context, cells, CL_MEM_WRITE_ONLY);
+    const cl_mem off = off_.ensure(rt_.context, rows * sizeof(cl_ulong), CL_MEM_READ_ONLY);
+    const cl_mem info = info_.ensure(rt_.context, rows * sizeof(cl_uint4), CL_MEM_READ_ONLY);
+    const bool kstrongest_f32 = element_bytes(tag) == sizeof(double) &&
+                                c_.detector == DetectorKind::kstrongest;
+    if (kstrongest_f32) in_f32_dev_.ensure(rt_.context, cells * sizeof(float), CL_MEM_READ_ONLY);
+    const cl_kernel k = set_args(tag, in, mask, off, info);
+
+    Events events;
+    profile_ = Profile{};
+    if (rows > 0) {
+      check(clEnqueueWriteBuffer(queue_, off, CL_FALSE, 0, rows * sizeof(cl_ulong),
+                                 row_off_.data(), 0, nullptr, events.add(Stage::upload)),
+            "clEnqueueWriteBuffer(rows)");
+      check(clEnqueueWriteBuffer(queue_, info, CL_FALSE, 0, rows * sizeof(cl_uint4),
+                                 row_info_.data(), 0, nullptr, events.add(Stage::upload)),
+            "clEnqueueWriteBuffer(rows)");
+    }
+    // Chunks: contiguous scans of about equal rows.
+    const std::size_t chunks = std::min<std::size_t>(scans.size(), kChunks);
+    std::array<cl_event*, kChunks> reads{};
+    std::array<std::size_t, kChunks + 1> first{};
+    for (std::size_t c = 0; c <= chunks; ++c) first[c] = chunks == 0 ? 0 : scans.size() * c / chunks;
+    for (std::size_t c = 0; c < chunks; ++c) {
+      for (std::size_t s = first[c]; s < first[c + 1]; ++s) pack(scans, s);
+      const std::size_t cell0 = scan_cell_[first[c]], cell1 = scan_cell_[first[c + 1]];
+      const std::size_t row0 = scan_row_[first[c]], row1 = scan_row_[first[c + 1]];
+      if (row1 == row0 || cell1 == cell0) continue;
+      const std::size_t eb = element_bytes(tag);
+      check(clEnqueueWriteBuffer(queue_, in, CL_FALSE, cell0 * eb, (cell1 - cell0) * eb,
+                                 static_cast<const char*>(host_input(tag)) + cell0 * eb, 0,
+                                 nullptr, events.add(Stage::upload)),
+            "clEnqueueWriteBuffer(scans)");
+      if (kstrongest_f32)
+        check(clEnqueueWriteBuffer(queue_, in_f32_dev_.get(), CL_FALSE, cell0 * sizeof(float),
+                                   (cell1 - cell0) * sizeof(float), in_f32_.data() + cell0, 0,
+                                   nullptr, events.add(Stage::upload)),
+              "clEnqueueWriteBuffer(scans)");
+      set_arg(k, kRowsArg(tag), static_cast<cl_uint>(row1));
+      // One row per work-group: rows are independent, and small groups let
+      // a CPU device (PoCL) spread them over all its cores.
+      const std::size_t offset = row0, global = row1 - row0, local = kRowsPerGroup;
+      check(clEnqueueNDRangeKernel(queue_, k, 1, &offset, &global, &local, 0, nullptr,
+                                   events.add(Stage::kernel)),
+            "clEnqueueNDRangeKernel");
+      reads[c] = events.add(Stage::download);
+      check(clEnqueueReadBuffer(queue_, mask, CL_FALSE, cell0, cell1 - cell0,
+                                mask_host_.data() + cell0, 0, nullptr, reads[c]),
+            "clEnqueueReadBuffer(mask)");
+      check(clFlush(queue_), "clFlush");
+    }
+    // Maps on the host while the device works (see the file comment of the header).
+    const bool maps = request.threshold || request.noise;
+    for (std::size_t c = 0; c < chunks; ++c) {
+      if (reads[c] != nullptr) check(clWaitForEvents(1, reads[c]), "clWaitForEvents");
+      for (std::size_t s = first[c]; s < first[c + 1]; ++s) {
+        unpack(scans[s], s, request, outs[s]);
+        if (maps) host_maps(scans[s], request, outs[s]);
+      }
+    }
+    check(clFinish(queue_), "clFinish");
+    profile_.wall_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    events.account(profile_);
+  }
+
+  template <class T>
+  void unpack(const ScanView<T>& v, std::size_t s, const OutputRequest& request, Detections& out) {
+    out.reset(v.azimuths, v.bins, request);
+    const std::uint8_t* m = mask_host_.data() + scan_cell_[s];
+    if (request.mask && !out.mask.empty()) std::memcpy(out.mask.data(), m, v.azimuths * v.bins);
+    for (std::size_t a = 0; a < v.azimuths; ++a) {
+      const std::uint8_t* row = m + a * v.bins;
+      const T* x = v.row(a);
+      std::size_t i = 0;
+      while (i < v.bins) {
+        if (i + 8 <= v.bins) {  // skip empty stretches eight cells at a time
+          std::uint64_t word;
+          std::memcpy(&word, row + i, 8);
+          if (word == 0) {
+            i += 8;
+            continue;
+          }
+        }
+        if (row[i])
+          out.points.push_back({static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(i),
+                                static_cast<float>(x[i])});
+        ++i;
+      }
+    }
+  }
+
+  // Threshold / noise maps from the scalar reference rows, copied (not
+  // swapped) so that `out` keeps its own buffers.
+  template <class T>
+  void host_maps(const ScanView<T>& v, const OutputRequest& request, Detections& out) {
+    scalar_->run(v, OutputRequest{false, request.threshold, request.noise}, maps_);
+    if (request.threshold) std::copy(maps_.threshold.begin(), maps_.threshold.end(), out.threshold.begin());
+    if (request.noise) std::copy(maps_.noise.begin(), maps_.noise.end(), out.noise.begin());
+  }
+
+  static constexpr std::size_t kChunks = 4;
+  static constexpr std::size_t kRowsPerGroup = 1;
+
+  DetectorConfig c_;
+  const Runtime& rt_;
+  U8Tables tables_;
+  cl_command_queue queue_ = nullptr;
+  cl_kernel k_u8_ = nullptr, k_f64_ = nullptr;
+  DeviceBuffer fixed_, limit_, q_, per_n_;               // tables
+  DeviceBuffer in_, in_f32_dev_, mask_, off_, info_, scratch_;  // per batch, kept
+  std::vector<std::uint8_t> in_u8_, mask_host_;
+  std::vector<double> in_f64_;
+  std::vector<float> in_f32_;
+  std::vector<cl_ulong> row_off_;
+  std::vector<cl_uint4> row_info_;
+  std::vector<std::size_t> scan_cell_, scan_row_;
+  std::unique_ptr<Kernel> scalar_;  ///< maps, and float32 without fp64
+  Detections maps_;
+  Profile profile_;
+};
+
+class ClBackend final : public Backend {
+ public:
+  std::string_view name() const noexcept override { return "opencl"; }
+  std::string describe() const override {
+    std::string why;
+    if (!runtime_available(&why)) return "OpenCL (unavailable: " + why + ")";
+    const Runtime& rt = runtime();
+    return "OpenCL on " + rt.device.name + " (" + rt.device.type + ", " + rt.device.platform +
+           (rt.fp64 ? ")" : "; no fp64: float32 on the host)");
+  }
+  bool supported() const noexcept override {
+    static const bool ok = runtime_available();
+    return ok;
+  }
+  std::string unsupported_reason() const override {
+    std::string why;
+    runtime_available(&why);
+    return why;
+  }
+  std::unique_ptr<Kernel> make_kernel(const DetectorConfig& config) const override {
+    return make_opencl_kernel(config);
+  }
+};
+
+}  // namespace
+
+const Backend& opencl_backend() {
+  static const ClBackend backend;
+  return backend;
+}
+
+std::unique_ptr<OpenClKernel> make_opencl_kernel(const DetectorConfig& config) {
+  return std::make_unique<ClKernel>(config);
+}
+
+std::vector<PlatformInfo> platforms() {
+  std::vector<PlatformInfo> out;
+  for (const DeviceEntry& d : list_devices()) {
+    if (out.empty() || out.back().name != d.platform) out.push_back({d.platform, {}});
+    out.back().devices.push_back({d.index, d.name, d.type});
+  }
+  return out;
+}
+
+long long buffer_allocations() noexcept { return buffer_counter().load(); }
+
+}  // namespace bfar::opencl
