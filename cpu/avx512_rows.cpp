@@ -8,7 +8,7 @@
 #pragma GCC push_options
 #pragma GCC target("avx512f,avx512bw,avx2,bmi,bmi2,popcnt")
 // GCC 12's AVX-512 headers trip -W(maybe-)uninitialized on their own
-// _mm512_undefined_*() placeholders (GCC bug 105593).
+// _mm512_undefined_*() values (GCC bug 105593).
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"

@@ -23,30 +23,7 @@ namespace {
 using reference::RowF32;
 using reference::RowU8;
 using reference::RowU8Direct;
-
-// Tested bins [begin, end): the range gate, with the reference's comparison.
-template <class T>
-std::pair<std::size_t, std::size_t> gate_of(const ScanView<T>& scan, const DetectorConfig& c) {
-  std::size_t begin = 0, end = scan.bins;
-  const auto inside = [&](std::size_t i) {
-    const double r = scan.range_of_bin(i);
-    return r >= c.min_range_m && r <= c.max_range_m;
-  };
-  while (begin < end && !inside(begin)) ++begin;
-  while (end > begin && !inside(end - 1)) --end;
-  return {begin, end};
-}
-
-// Number of U in [0, u_max] with threshold(U) < v (threshold nondecreasing).
-template <class U, class Threshold>
-U count_below(U u_max, double v, const Threshold& threshold) {
-  U lo = 0, hi = u_max + 1;  // answer in [lo, hi]
-  while (lo < hi) {
-    const U mid = lo + (hi - lo) / 2;
-    if (threshold(mid) < v) lo = mid + 1; else hi = mid;
-  }
-  return lo;
-}
+using reference::count_below;
 
 // How a uint8 scan's full-window cells are evaluated.
 enum class U8Path { limit16, limit64, rank8, reference, level, kstrongest };
@@ -66,7 +43,7 @@ class SimdKernel final : public Kernel {
 
   void run(const ScanViewU8& scan, const OutputRequest& request, Detections& out) override {
     out.reset(scan.azimuths, scan.bins, request);
-    const auto [g0, g1] = gate_of(scan, c_);
+    const auto [g0, g1] = reference::gate_bins(scan, c_);
     const bool maps = request.threshold || request.noise;
     row_mask_.resize(scan.bins);
     for (std::size_t a = 0; a < scan.azimuths; ++a) {
@@ -82,7 +59,7 @@ class SimdKernel final : public Kernel {
 
   void run(const ScanViewF32& scan, const OutputRequest& request, Detections& out) override {
     out.reset(scan.azimuths, scan.bins, request);
-    const auto [g0, g1] = gate_of(scan, c_);
+    const auto [g0, g1] = reference::gate_bins(scan, c_);
     const bool maps = request.threshold || request.noise;
     row_mask_.resize(scan.bins);
     RowF32 row(c_.domain, mapped_);

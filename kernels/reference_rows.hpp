@@ -15,10 +15,12 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "bfar/kernels/detector_config.hpp"
 #include "bfar/kernels/domain.hpp"
+#include "bfar/kernels/scan.hpp"
 #include "bfar/kernels/threshold_math.hpp"
 #include "bfar/kernels/window.hpp"
 
@@ -27,6 +29,34 @@ namespace bfar::reference {
 /// c_m of the uint8 mean: 2^-frac_bits / m.
 inline double mean_factor(const DomainTable& t, std::size_t m) {
   return t.unit / static_cast<double>(m);
+}
+
+/// Tested bins [begin, end): the range gate with the reference comparison
+/// (range grows with the bin, so the gate is one interval).
+template <class T>
+std::pair<std::size_t, std::size_t> gate_bins(const ScanView<T>& scan, const DetectorConfig& c) {
+  std::size_t begin = 0, end = scan.bins;
+  const auto inside = [&](std::size_t i) {
+    const double r = scan.range_of_bin(i);
+    return r >= c.min_range_m && r <= c.max_range_m;
+  };
+  while (begin < end && !inside(begin)) ++begin;
+  while (end > begin && !inside(end - 1)) --end;
+  return {begin, end};
+}
+
+/// Number of U in [0, u_max] with threshold(U) < v, for a nondecreasing
+/// threshold: then threshold(U) < v exactly when U < the result. The vector
+/// and device backends build their exact lookup tables with it.
+template <class U, class Threshold>
+U count_below(U u_max, double v, const Threshold& threshold) {
+  U lo = 0, hi = u_max + 1;  // answer in [lo, hi]
+  while (lo < hi) {
+    const U mid = lo + (hi - lo) / 2;
+    if (threshold(mid) < v) lo = mid + 1;
+    else hi = mid;
+  }
+  return lo;
 }
 
 /// T from Z for the threshold detectors.

@@ -6,20 +6,8 @@
 #include "bfar/kernels/threshold_math.hpp"
 
 namespace bfar::opencl {
-namespace {
 
-// Number of U in [0, u_max] with threshold(U) < v (threshold nondecreasing in U).
-template <class Threshold>
-std::uint64_t count_below(std::uint64_t u_max, double v, const Threshold& threshold) {
-  std::uint64_t lo = 0, hi = u_max + 1;
-  while (lo < hi) {
-    const std::uint64_t mid = lo + (hi - lo) / 2;
-    if (threshold(mid) < v) lo = mid + 1; else hi = mid;
-  }
-  return lo;
-}
-
-}  // namespace
+using reference::count_below;
 
 std::vector<std::int32_t> per_window_size(const DetectorConfig& c) {
   const int full = c.full_window_cells();

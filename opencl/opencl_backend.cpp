@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "bfar/kernels/domain.hpp"
+#include "bfar/kernels/reference_rows.hpp"
 #include "bfar/kernels/registry.hpp"
 #include "bfar/opencl/cl_buffer.hpp"
 #include "bfar/opencl/cl_runtime.hpp"
@@ -15,20 +16,6 @@
 
 namespace bfar::opencl {
 namespace {
-
-// Tested bins [begin, end): the range gate, with the reference's comparison
-// (range grows with the bin, so the gate is one interval).
-template <class T>
-std::pair<std::size_t, std::size_t> gate_of(const ScanView<T>& scan, const DetectorConfig& c) {
-  std::size_t begin = 0, end = scan.bins;
-  const auto inside = [&](std::size_t i) {
-    const double r = scan.range_of_bin(i);
-    return r >= c.min_range_m && r <= c.max_range_m;
-  };
-  while (begin < end && !inside(begin)) ++begin;
-  while (end > begin && !inside(end - 1)) --end;
-  return {begin, end};
-}
 
 double event_ms(cl_event e) {
   cl_ulong start = 0, end = 0;
@@ -163,7 +150,7 @@ class ClKernel final : public OpenClKernel {
       scan_cell_[s] = cells;
       scan_row_[s] = row_off_.size();
       const auto& v = scans[s];
-      const auto [g0, g1] = gate_of(v, c_);
+      const auto [g0, g1] = reference::gate_bins(v, c_);
       for (std::size_t a = 0; a < v.azimuths; ++a) {
         row_off_.push_back(static_cast<cl_ulong>(cells + a * v.bins));
         cl_uint4 info;
