@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <chrono>
 #include <cstring>
 
@@ -25,6 +26,11 @@ double event_ms(cl_event e) {
     return 0.0;
   return static_cast<double>(end - start) * 1e-6;
 }
+
+// A batch goes in up to this many chunks of contiguous scans (see batch()):
+// more chunks overlap more of the host's packing and point extraction with
+// the device's work, at one launch and two maps each.
+constexpr std::size_t kChunks = 16;
 
 enum class Stage { upload, kernel, download };
 
@@ -49,7 +55,8 @@ class Events {
        : stages_[i] == Stage::kernel ? p.kernel_ms : p.download_ms) += ms;
     }
   }
-  static constexpr std::size_t kMax = 32;
+  // The two row tables, and per chunk up to two input unmaps, a launch and a mask map.
+  static constexpr std::size_t kMax = 2 + 4 * kChunks;
 
  private:
   std::array<cl_event, kMax> events_{};
@@ -120,6 +127,20 @@ class ClKernel final : public OpenClKernel {
     upload_once(q_, tables_.q.data(), tables_.q.size() * sizeof(std::int32_t));
     upload_once(per_n_, tables_.per_n.data(), tables_.per_n.size() * sizeof(std::int32_t));
     scalar_ = scalar_backend().make_kernel(c_);
+    // The vector interior of detect_u8 needs: double on the device, v(x) = x
+    // (raw domain), and CA's 2*train cells of 255 below 2^16, so that window
+    // sums are exact as differences of a uint16 prefix.
+    const bool window_estimator = c_.estimator == EstimatorKind::ca ||
+                                  c_.estimator == EstimatorKind::go ||
+                                  c_.estimator == EstimatorKind::so;
+    vector_test_ = rt_.fp64 && tables_.mode == U8Mode::limit && window_estimator &&
+                   c_.domain == Domain::raw && 2 * 255 * static_cast<long>(c_.train) < 65536;
+    const int cells = c_.estimator == EstimatorKind::ca ? 2 * c_.train : c_.train;
+    inv_cells_ = reference::mean_factor(t, static_cast<std::size_t>(std::max(cells, 1)));
+    cl_ulong local_bytes = 0;
+    if (clGetDeviceInfo(rt_.device.id, CL_DEVICE_LOCAL_MEM_SIZE, sizeof local_bytes, &local_bytes,
+                        nullptr) == CL_SUCCESS)
+      local_mem_bytes_ = static_cast<std::size_t>(local_bytes) / 2;  // headroom for the runtime
   }
 
   void release() noexcept {
@@ -167,41 +188,43 @@ class ClKernel final : public OpenClKernel {
     return cells;
   }
 
-  void pack(std::span<const ScanViewU8> scans, std::size_t s) {
+  // Scan s into its chunk's mapped input, at `cell` cells from the chunk start.
+  void pack(std::span<const ScanViewU8> scans, std::size_t s, void* in, void*, std::size_t cell) {
     const auto& v = scans[s];
+    auto* dst = static_cast<std::uint8_t*>(in) + cell;
     for (std::size_t a = 0; a < v.azimuths; ++a)
-      if (v.is_valid(a) && v.bins > 0)
-        std::memcpy(in_u8_.data() + scan_cell_[s] + a * v.bins, v.row(a), v.bins);
+      if (v.is_valid(a) && v.bins > 0) std::memcpy(dst + a * v.bins, v.row(a), v.bins);
   }
-  void pack(std::span<const ScanViewF32> scans, std::size_t s) {
+  void pack(std::span<const ScanViewF32> scans, std::size_t s, void* in, void* in_f32,
+            std::size_t cell) {
     const auto& v = scans[s];
-    const bool stored = c_.detector == DetectorKind::kstrongest;
     for (std::size_t a = 0; a < v.azimuths; ++a) {
       if (!v.is_valid(a)) continue;
       const float* x = v.row(a);
-      double* mapped = in_f64_.data() + scan_cell_[s] + a * v.bins;
+      double* mapped = static_cast<double*>(in) + cell + a * v.bins;
       for (std::size_t i = 0; i < v.bins; ++i) mapped[i] = to_domain(x[i], c_.domain);
-      if (stored && v.bins > 0)
-        std::memcpy(in_f32_.data() + scan_cell_[s] + a * v.bins, x, v.bins * sizeof(float));
+      if (in_f32 != nullptr && v.bins > 0)
+        std::memcpy(static_cast<float*>(in_f32) + cell + a * v.bins, x, v.bins * sizeof(float));
     }
   }
 
   // Input buffers of this element type, and the kernel's arguments.
   std::size_t element_bytes(const ScanViewU8*) const { return 1; }
   std::size_t element_bytes(const ScanViewF32*) const { return sizeof(double); }
-  const void* host_input(const ScanViewU8*) const { return in_u8_.data(); }
-  const void* host_input(const ScanViewF32*) const { return in_f64_.data(); }
-  void size_host(const ScanViewU8*, std::size_t cells) { in_u8_.resize(cells); }
-  void size_host(const ScanViewF32*, std::size_t cells) {
-    in_f64_.resize(cells);
-    if (c_.detector == DetectorKind::kstrongest) in_f32_.resize(cells);
-  }
-
-  cl_kernel set_args(const ScanViewU8*, cl_mem in, cl_mem mask, cl_mem off, cl_mem info) {
-    cl_kernel k = k_u8_;
-    const cl_mem fixed = fixed_.get(), limit = limit_.get(), q = q_.get(), per_n = per_n_.get();
+  // The buffers of one chunk: input (and the stored float32 of k-strongest) and mask.
+  void set_chunk(const ScanViewU8*, cl_kernel k, cl_mem in, cl_mem, cl_mem mask) {
     set_arg(k, 0, in);
     set_arg(k, 1, mask);
+  }
+  void set_chunk(const ScanViewF32*, cl_kernel k, cl_mem in, cl_mem stored, cl_mem mask) {
+    set_arg(k, 0, in);
+    set_arg(k, 1, stored != nullptr ? stored : in);
+    set_arg(k, 2, mask);
+  }
+
+  cl_kernel set_args(const ScanViewU8*, cl_mem off, cl_mem info) {
+    cl_kernel k = k_u8_;
+    const cl_mem fixed = fixed_.get(), limit = limit_.get(), q = q_.get(), per_n = per_n_.get();
     set_arg(k, 2, off);
     set_arg(k, 3, info);
     set_arg(k, 5, fixed);
@@ -217,12 +240,23 @@ class ClKernel final : public OpenClKernel {
     set_arg(k, 15, static_cast<cl_uint>(c_.k));
     // Raw domain: fixed[x] == x, and 2*train cells of 255 fit in 32 bits.
     set_arg(k, 16, static_cast<cl_int>(c_.domain == Domain::raw ? 1 : 0));
+    // The vectorized interior (detect_u8.cl): a per-row prefix sum mod 2^16
+    // in local memory, then the reference test in double.
+    std::size_t max_bins = 0;
+    for (const cl_uint4& r : row_info_) max_bins = std::max<std::size_t>(max_bins, r.s[0]);
+    const std::size_t prefix_bytes = (max_bins + 1) * sizeof(cl_ushort);
+    const bool vector_test = vector_test_ && prefix_bytes <= local_mem_bytes_;
+    check(clSetKernelArg(k, 17, vector_test ? prefix_bytes : sizeof(cl_ushort), nullptr),
+          "clSetKernelArg(prefix)");
+    set_arg(k, 18, static_cast<cl_int>(vector_test ? 1 : 0));
+    set_arg(k, 19, bits(inv_cells_));
+    set_arg(k, 20, bits(c_.scale));
+    set_arg(k, 21, bits(c_.detector == DetectorKind::cfar ? 0.0 : c_.offset));
     return k;
   }
-  cl_kernel set_args(const ScanViewF32*, cl_mem in, cl_mem mask, cl_mem off, cl_mem info) {
+  cl_kernel set_args(const ScanViewF32*, cl_mem off, cl_mem info) {
     cl_kernel k = k_f64_;
     const bool kstrongest = c_.detector == DetectorKind::kstrongest;
-    const cl_mem stored = kstrongest ? in_f32_dev_.get() : in;
     const cl_mem per_n = per_n_.get();
     // TM sorts each window in a per-row scratch of 2*train doubles.
     const std::size_t rows = std::max<std::size_t>(row_off_.size(), 1);
@@ -231,9 +265,6 @@ class ClKernel final : public OpenClKernel {
                                           : 1;
     const cl_mem scratch = scratch_.ensure(rt_.context, scratch_bytes, CL_MEM_READ_WRITE);
     const int mode = kstrongest ? 2 : c_.detector == DetectorKind::fixed ? 1 : 0;
-    set_arg(k, 0, in);
-    set_arg(k, 1, stored);
-    set_arg(k, 2, mask);
     set_arg(k, 3, off);
     set_arg(k, 4, info);
     set_arg(k, 6, per_n);
@@ -250,32 +281,43 @@ class ClKernel final : public OpenClKernel {
     set_arg(k, 17, static_cast<cl_uint>(c_.k));
     return k;
   }
+  static cl_ulong bits(double v) {
+    cl_ulong out;
+    std::memcpy(&out, &v, sizeof out);
+    return out;
+  }
   static constexpr cl_uint kRowsArg(const ScanViewU8*) { return 4; }
   static constexpr cl_uint kRowsArg(const ScanViewF32*) { return 5; }
 
-  // One batch: the rows of all scans in one buffer, processed in up to
-  // kChunks launches on the in-order queue, each followed by a non-blocking
-  // read of its part of the mask. The host packs chunk c+1 while the device
-  // runs chunk c, and extracts the points of chunk c while the device runs
-  // the chunks after it.
+  // One batch: the scans split into up to kChunks chunks of contiguous
+  // scans, each with its own input and mask buffers, processed by one launch
+  // each on the in-order queue. The buffers are allocated host-visible and
+  // mapped rather than copied: on a CPU device (PoCL) mapping is free, where
+  // clEnqueueWrite/ReadBuffer would copy every cell once more. The host packs
+  // chunk c+1 into its mapped input while the device runs chunk c, and
+  // extracts the points of chunk c from its mapped mask while the device runs
+  // the chunks after it. Chunks use separate buffers because a buffer must
+  // not be mapped while a kernel uses it.
   template <class T>
   void batch(std::span<const ScanView<T>> scans, const OutputRequest& request,
              std::span<Detections> outs) {
     const auto start = std::chrono::steady_clock::now();
     const ScanView<T>* tag = nullptr;
-    const std::size_t cells = stage(scans);
+    stage(scans);
     const std::size_t rows = row_off_.size();
-    size_host(tag, cells);
-    mask_host_.resize(cells);
-    const std::size_t in_bytes = cells * element_bytes(tag);
-    const cl_mem in = in_.ensure(rt_.context, in_bytes, CL_MEM_READ_ONLY);
-    const cl_mem mask = mask_.ensure(rt_.context, cells, CL_MEM_WRITE_ONLY);
+    const std::size_t eb = element_bytes(tag);
+    const bool kstrongest_f32 = eb == sizeof(double) && c_.detector == DetectorKind::kstrongest;
+    // Chunks: contiguous scans of about equal rows. Row offsets are relative
+    // to their chunk's buffers.
+    const std::size_t chunks = std::min<std::size_t>(scans.size(), kChunks);
+    std::array<std::size_t, kChunks + 1> first{};
+    for (std::size_t c = 0; c <= chunks; ++c) first[c] = chunks == 0 ? 0 : scans.size() * c / chunks;
+    for (std::size_t c = 0; c < chunks; ++c)
+      for (std::size_t r = scan_row_[first[c]]; r < scan_row_[first[c + 1]]; ++r)
+        row_off_[r] -= scan_cell_[first[c]];
     const cl_mem off = off_.ensure(rt_.context, rows * sizeof(cl_ulong), CL_MEM_READ_ONLY);
     const cl_mem info = info_.ensure(rt_.context, rows * sizeof(cl_uint4), CL_MEM_READ_ONLY);
-    const bool kstrongest_f32 = element_bytes(tag) == sizeof(double) &&
-                                c_.detector == DetectorKind::kstrongest;
-    if (kstrongest_f32) in_f32_dev_.ensure(rt_.context, cells * sizeof(float), CL_MEM_READ_ONLY);
-    const cl_kernel k = set_args(tag, in, mask, off, info);
+    const cl_kernel k = set_args(tag, off, info);
 
     Events events;
     profile_ = Profile{};
@@ -287,26 +329,39 @@ class ClKernel final : public OpenClKernel {
                                  row_info_.data(), 0, nullptr, events.add(Stage::upload)),
             "clEnqueueWriteBuffer(rows)");
     }
-    // Chunks: contiguous scans of about equal rows.
-    const std::size_t chunks = std::min<std::size_t>(scans.size(), kChunks);
+    // Every chunk's input is mapped now, while nothing uses it: a blocking
+    // map later would wait for the kernels queued before it.
+    constexpr cl_map_flags kWrite = CL_MAP_WRITE_INVALIDATE_REGION;
+    std::array<void*, kChunks> in_map{}, f32_map{}, mask_map{};
     std::array<cl_event*, kChunks> reads{};
-    std::array<std::size_t, kChunks + 1> first{};
-    for (std::size_t c = 0; c <= chunks; ++c) first[c] = chunks == 0 ? 0 : scans.size() * c / chunks;
     for (std::size_t c = 0; c < chunks; ++c) {
-      for (std::size_t s = first[c]; s < first[c + 1]; ++s) pack(scans, s);
+      const std::size_t n = scan_cell_[first[c + 1]] - scan_cell_[first[c]];
+      if (n == 0) continue;
+      Chunk& ch = chunk_[c];
+      ch.in.ensure(rt_.context, n * eb, CL_MEM_READ_ONLY | CL_MEM_ALLOC_HOST_PTR);
+      ch.mask.ensure(rt_.context, n, CL_MEM_WRITE_ONLY | CL_MEM_ALLOC_HOST_PTR);
+      in_map[c] = map(ch.in.get(), kWrite, n * eb, CL_TRUE, nullptr);
+      if (kstrongest_f32) {
+        ch.in_f32.ensure(rt_.context, n * sizeof(float), CL_MEM_READ_ONLY | CL_MEM_ALLOC_HOST_PTR);
+        f32_map[c] = map(ch.in_f32.get(), kWrite, n * sizeof(float), CL_TRUE, nullptr);
+      }
+    }
+    for (std::size_t c = 0; c < chunks; ++c) {
       const std::size_t cell0 = scan_cell_[first[c]], cell1 = scan_cell_[first[c + 1]];
       const std::size_t row0 = scan_row_[first[c]], row1 = scan_row_[first[c + 1]];
-      if (row1 == row0 || cell1 == cell0) continue;
-      const std::size_t eb = element_bytes(tag);
-      check(clEnqueueWriteBuffer(queue_, in, CL_FALSE, cell0 * eb, (cell1 - cell0) * eb,
-                                 static_cast<const char*>(host_input(tag)) + cell0 * eb, 0,
-                                 nullptr, events.add(Stage::upload)),
-            "clEnqueueWriteBuffer(scans)");
+      if (cell1 == cell0) continue;
+      Chunk& ch = chunk_[c];
+      for (std::size_t s = first[c]; s < first[c + 1]; ++s)
+        pack(scans, s, in_map[c], f32_map[c], scan_cell_[s] - cell0);
+      check(clEnqueueUnmapMemObject(queue_, ch.in.get(), in_map[c], 0, nullptr,
+                                    events.add(Stage::upload)),
+            "clEnqueueUnmapMemObject(scans)");
       if (kstrongest_f32)
-        check(clEnqueueWriteBuffer(queue_, in_f32_dev_.get(), CL_FALSE, cell0 * sizeof(float),
-                                   (cell1 - cell0) * sizeof(float), in_f32_.data() + cell0, 0,
-                                   nullptr, events.add(Stage::upload)),
-              "clEnqueueWriteBuffer(scans)");
+        check(clEnqueueUnmapMemObject(queue_, ch.in_f32.get(), f32_map[c], 0, nullptr,
+                                      events.add(Stage::upload)),
+              "clEnqueueUnmapMemObject(scans)");
+      if (row1 == row0) continue;
+      set_chunk(tag, k, ch.in.get(), kstrongest_f32 ? ch.in_f32.get() : nullptr, ch.mask.get());
       set_arg(k, kRowsArg(tag), static_cast<cl_uint>(row1));
       // One row per work-group: rows are independent, and small groups let
       // a CPU device (PoCL) spread them over all its cores.
@@ -315,19 +370,24 @@ class ClKernel final : public OpenClKernel {
                                    events.add(Stage::kernel)),
             "clEnqueueNDRangeKernel");
       reads[c] = events.add(Stage::download);
-      check(clEnqueueReadBuffer(queue_, mask, CL_FALSE, cell0, cell1 - cell0,
-                                mask_host_.data() + cell0, 0, nullptr, reads[c]),
-            "clEnqueueReadBuffer(mask)");
+      mask_map[c] = map(ch.mask.get(), CL_MAP_READ, cell1 - cell0, CL_FALSE, reads[c]);
       check(clFlush(queue_), "clFlush");
     }
     // Maps on the host while the device works (see the file comment of the header).
     const bool maps = request.threshold || request.noise;
     for (std::size_t c = 0; c < chunks; ++c) {
+      // A chunk without rows or cells has no mask; its scans have no cells.
       if (reads[c] != nullptr) check(clWaitForEvents(1, reads[c]), "clWaitForEvents");
+      const auto* m = static_cast<const std::uint8_t*>(mask_map[c]);
       for (std::size_t s = first[c]; s < first[c + 1]; ++s) {
-        unpack(scans[s], s, request, outs[s]);
+        unpack(scans[s], m == nullptr ? m : m + (scan_cell_[s] - scan_cell_[first[c]]), request,
+               outs[s]);
         if (maps) host_maps(scans[s], request, outs[s]);
       }
+      if (m != nullptr)
+        check(clEnqueueUnmapMemObject(queue_, chunk_[c].mask.get(), mask_map[c], 0, nullptr,
+                                      nullptr),
+              "clEnqueueUnmapMemObject(mask)");
     }
     check(clFinish(queue_), "clFinish");
     profile_.wall_ms =
@@ -335,29 +395,45 @@ class ClKernel final : public OpenClKernel {
     events.account(profile_);
   }
 
+  void* map(cl_mem buffer, cl_map_flags flags, std::size_t bytes, cl_bool blocking, cl_event* done) {
+    cl_int status = CL_SUCCESS;
+    void* p = clEnqueueMapBuffer(queue_, buffer, blocking, flags, 0, bytes, 0, nullptr, done,
+                                 &status);
+    check(status, "clEnqueueMapBuffer");
+    return p;
+  }
+
   template <class T>
-  void unpack(const ScanView<T>& v, std::size_t s, const OutputRequest& request, Detections& out) {
+  void unpack(const ScanView<T>& v, const std::uint8_t* m, const OutputRequest& request,
+              Detections& out) {
     out.reset(v.azimuths, v.bins, request);
-    const std::uint8_t* m = mask_host_.data() + scan_cell_[s];
     if (request.mask && !out.mask.empty()) std::memcpy(out.mask.data(), m, v.azimuths * v.bins);
     for (std::size_t a = 0; a < v.azimuths; ++a) {
       const std::uint8_t* row = m + a * v.bins;
       const T* x = v.row(a);
+      const auto point = [&](std::size_t i) {
+        out.points.push_back({static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(i),
+                              static_cast<float>(x[i])});
+      };
       std::size_t i = 0;
-      while (i < v.bins) {
-        if (i + 8 <= v.bins) {  // skip empty stretches eight cells at a time
-          std::uint64_t word;
-          std::memcpy(&word, row + i, 8);
-          if (word == 0) {
-            i += 8;
-            continue;
+      // Eight cells at a time: the set bytes of a little-endian word, in
+      // ascending cell order (lowest set bit first).
+      for (; i + 8 <= v.bins; i += 8) {
+        std::uint64_t word;
+        std::memcpy(&word, row + i, 8);
+        if constexpr (std::endian::native == std::endian::little) {
+          while (word != 0) {
+            const int byte = std::countr_zero(word) / 8;
+            point(i + static_cast<std::size_t>(byte));
+            word &= ~(std::uint64_t{0xFF} << (8 * byte));
           }
+        } else if (word != 0) {
+          for (std::size_t j = i; j < i + 8; ++j)
+            if (row[j]) point(j);
         }
-        if (row[i])
-          out.points.push_back({static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(i),
-                                static_cast<float>(x[i])});
-        ++i;
       }
+      for (; i < v.bins; ++i)
+        if (row[i]) point(i);
     }
   }
 
@@ -370,19 +446,22 @@ class ClKernel final : public OpenClKernel {
     if (request.noise) std::copy(maps_.noise.begin(), maps_.noise.end(), out.noise.begin());
   }
 
-  static constexpr std::size_t kChunks = 4;
   static constexpr std::size_t kRowsPerGroup = 1;
 
   DetectorConfig c_;
   const Runtime& rt_;
+  bool vector_test_ = false;       ///< detect_u8 may take the vector interior
+  double inv_cells_ = 0;           ///< 1/m of the full-window mean (mean_factor)
+  std::size_t local_mem_bytes_ = 0;  ///< the prefix must fit in local memory
   U8Tables tables_;
   cl_command_queue queue_ = nullptr;
   cl_kernel k_u8_ = nullptr, k_f64_ = nullptr;
   DeviceBuffer fixed_, limit_, q_, per_n_;               // tables
-  DeviceBuffer in_, in_f32_dev_, mask_, off_, info_, scratch_;  // per batch, kept
-  std::vector<std::uint8_t> in_u8_, mask_host_;
-  std::vector<double> in_f64_;
-  std::vector<float> in_f32_;
+  struct Chunk {
+    DeviceBuffer in, in_f32, mask;  ///< host-visible, mapped by the host
+  };
+  std::array<Chunk, kChunks> chunk_;      // per batch, kept
+  DeviceBuffer off_, info_, scratch_;  // per batch, kept
   std::vector<cl_ulong> row_off_;
   std::vector<cl_uint4> row_info_;
   std::vector<std::size_t> scan_cell_, scan_row_;

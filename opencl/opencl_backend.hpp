@@ -1,9 +1,11 @@
 // The OpenCL backend (DESIGN.md §3): uint8 masks bit-identical to the scalar
-// oracle via host-built integer tables, float32 in double on the device.
+// oracle via host-built integer tables (or, for the full windows of raw CA,
+// GO and SO on an fp64 device, the reference expression itself in double),
+// float32 in double on the device.
 //
 // - Never chosen automatically: it is last in the registry, after scalar,
 //   and runs only when named (BFAR_BACKEND=opencl, find_backend("opencl"),
-//   --backend opencl). Single scans pay a launch and two transfers; batches
+//   --backend opencl). Single scans pay a launch and two buffer maps; batches
 //   (BatchDetector) go through one run_batch() launch per batch.
 // - The context is created lazily on first use, on the device named by
 //   BFAR_OPENCL_DEVICE (an index into the flattened platform/device list, or
@@ -14,7 +16,8 @@
 //   the scalar reference rows (they are diagnostics); the mask and points
 //   always come from the device.
 // - A device without cl_khr_fp64 runs float32 scans on the host reference
-//   (the scalar kernel) instead; uint8 scans never need double.
+//   (the scalar kernel) instead; uint8 scans never need double (without it,
+//   detect_u8 keeps to its integer tables).
 #pragma once
 
 #include <memory>

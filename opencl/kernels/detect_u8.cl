@@ -1,13 +1,46 @@
 // uint8 scans: one work item per row (scan x azimuth) of a whole batch.
 //
-// Every test is an integer comparison against tables the host built with the
-// reference arithmetic (opencl/cl_tables.cpp), so masks are bit-identical to
-// the scalar oracle whatever the device's floating point does:
+// Every test but one is an integer comparison against tables the host built
+// with the reference arithmetic (opencl/cl_tables.cpp), so masks are
+// bit-identical to the scalar oracle whatever the device's floating point
+// does. The exception, limit_row_prefix, evaluates the reference expression
+// itself in IEEE double (cl_khr_fp64, no contraction) for full raw windows.
+// The tables:
 //   limit[m*256 + x]  number of window sums U of m cells with T(U) < v(x)
 //   q[x]              largest y with T(v(y)) < v(x), or -1 (OS)
 //   per_n[2n], [2n+1] OS rank / TM trims for a window of n training cells
 // Window sums are exact 64-bit integers (wrapping is harmless: the true sums
 // fit, and modular add/subtract of a sliding window stays exact).
+
+#if BFAR_FP64
+#pragma OPENCL EXTENSION cl_khr_fp64 : enable
+#endif
+
+// Unaligned vector loads and stores. PoCL's vload16/vstore16 go element by
+// element; with clang, a vector typedef of reduced alignment gives a single
+// unaligned move (as clang's own x86 headers do for __m128i_u).
+#if defined(__clang__)
+typedef ushort16 ushort16_u __attribute__((aligned(2)));
+typedef uchar16 uchar16_u __attribute__((aligned(1)));
+#define LOAD16_LOCAL_U16(p) (*(const local ushort16_u*)(p))
+#define STORE16_LOCAL_U16(v, p) (*(local ushort16_u*)(p) = (v))
+#define LOAD16_U8(p) (*(const global uchar16_u*)(p))
+#define STORE16_U8(v, p) (*(global uchar16_u*)(p) = (v))
+#else
+#define LOAD16_LOCAL_U16(p) vload16(0, p)
+#define STORE16_LOCAL_U16(v, p) vstore16(v, 0, p)
+#define LOAD16_U8(p) vload16(0, p)
+#define STORE16_U8(v, p) vstore16(v, 0, p)
+#endif
+
+// Inclusive prefix sum of 16 lanes (mod 2^16): four shift-and-add steps.
+inline ushort16 scan16(ushort16 v) {
+  v += (ushort16)((ushort)0, v.s012, v.s3456, v.s789abcde);
+  v += (ushort16)((ushort2)0, v.s0123, v.s456789ab, v.scd);
+  v += (ushort16)((ushort4)0, v.s0123, v.s456789ab);
+  v += (ushort16)((ushort8)0, v.s01234567);
+  return v;
+}
 
 #define MODE_LIMIT 0
 #define MODE_OS 1
@@ -26,11 +59,95 @@
   rb = min(bins, (i) + guard + 1u);                 \
   re = min(bins, (i) + guard + 1u + train);
 
+#if BFAR_FP64
+// MODE_LIMIT for the raw domain with 2*train*255 < 2^16 and fp64 (the host
+// checks all three), the whole gate [g0, g1) of one row. PoCL does not
+// vectorize the sliding loop of detect_u8, so this path is written with
+// explicit vectors. First an exact prefix sum of the row, mod 2^16:
+//   prefix[j] = x[0] + ... + x[j-1]  (mod 2^16), j in [0, bins].
+// A window side (at most train cells) or CA's total (at most 2*train cells)
+// is below 2^16, so its difference of prefixes mod 2^16 is the exact sum,
+// equal to the sliding sums of the general path (fixed[x] == x here).
+//   Edge cells (partial windows) use those sums with the limit tables, as the
+//   general path does.
+//   The interior [f0, f1) (full windows) goes 16 cells at a time: U from four
+//   prefix loads, then the reference test itself, as limit_test of
+//   cpu/avx2_rows.cpp does: v(x) = x, Z = double(U) * inv with inv the
+//   host's mean_factor (1/m), T = a*Z + b (b = 0 for CFAR: a*Z + 0 only turns
+//   -0 into +0, which compares the same), hit iff double(x) > T. The limit
+//   table is built from the same expression, so both forms agree. For GO/SO,
+//   max/min of the side sums gives the max/min of the side means (multiplying
+//   by inv and rounding are nondecreasing). Contraction is off for the whole
+//   program, so a*Z + b is not fused.
+void limit_row_prefix(global const uchar* x, global uchar* m, uint bins, uint g0, uint g1,
+                      global const ulong* limit, int est, uint train, uint guard,
+                      uint min_cells, local ushort* prefix, double inv, double a, double b) {
+  prefix[0] = 0;
+  uint j = 0;
+  // The running total stays in a vector (its last lane broadcast), which
+  // keeps the loop-carried chain short.
+  ushort16 carry = (ushort16)0;
+  for (; j + 16u <= bins; j += 16u) {
+    const ushort16 p = scan16(convert_ushort16(LOAD16_U8(x + j))) + carry;
+    STORE16_LOCAL_U16(p, prefix + j + 1u);
+    carry = p.sffffffffffffffff;
+  }
+  ushort run = carry.s0;
+  for (; j < bins; ++j) {
+    run += x[j];
+    prefix[j + 1u] = run;
+  }
+  // Full windows: cells [f0, f1) of the gate; vectors only where 16 fit.
+  const uint reach = train + guard;
+  uint f0 = max(g0, reach);
+  uint f1 = bins > reach ? min(g1, bins - reach) : 0u;
+  if (f1 < f0 + 16u) f0 = f1 = g1;  // all cells through the scalar loop
+  uint lb, le, rb, re;
+  for (uint i = g0; i < g1; ++i) {
+    if (i == f0) {
+      const uint lo_l = guard + train, lo_r = guard + 1u;  // offsets of the four loads
+      for (uint c = f0; c < f1; c += 16u) {
+        if (c + 16u > f1) c = f1 - 16u;  // one overlapping vector, no scalar tail
+        const ushort16 left =
+            LOAD16_LOCAL_U16(prefix + c - guard) - LOAD16_LOCAL_U16(prefix + c - lo_l);
+        const ushort16 right =
+            LOAD16_LOCAL_U16(prefix + c + lo_r + train) - LOAD16_LOCAL_U16(prefix + c + lo_r);
+        const ushort16 u = est == EST_CA   ? left + right
+                           : est == EST_GO ? max(left, right)
+                                           : min(left, right);
+        const double16 z = convert_double16(u) * inv;
+        const double16 t = a * z + b;
+        const long16 hit = convert_double16(LOAD16_U8(x + c)) > t;  // -1 or 0
+        STORE16_U8(convert_uchar16(hit & 1L), m + c);
+      }
+      i = f1;
+      if (i >= g1) break;
+    }
+    WINDOW(i);
+    const uint ml = le - lb, mr = re - rb, n = ml + mr;
+    const uint L = (ushort)(prefix[le] - prefix[lb]), R = (ushort)(prefix[re] - prefix[rb]);
+    const uint xi = x[i];
+    uchar hit = 0;
+    if (n >= min_cells) {
+      if (est == EST_CA || ml == 0u || mr == 0u) {
+        hit = (L + R) < limit[n * 256u + xi];
+      } else {
+        const uchar left = L < limit[ml * 256u + xi];
+        const uchar right = R < limit[mr * 256u + xi];
+        hit = est == EST_GO ? (left && right) : (left || right);
+      }
+    }
+    m[i] = hit;
+  }
+}
+#endif
+
 kernel void detect_u8(global const uchar* in, global uchar* mask, global const ulong* row_off,
                       global const uint4* row_info, uint rows, global const ulong* fixed,
                       global const ulong* limit, global const int* q, global const int* per_n,
                       int mode, int est, uint train, uint guard, uint min_cells, int level, uint k,
-                      int identity) {
+                      int identity, local ushort* prefix, int vector_test, ulong inv_bits,
+                      ulong a_bits, ulong b_bits) {
   const uint r = (uint)get_global_id(0);
   if (r >= rows) return;
   const uint4 info = row_info[r];  // bins, gate begin, gate end, valid
@@ -73,6 +190,14 @@ kernel void detect_u8(global const uchar* in, global uchar* mask, global const u
     for (uint i = g0; i < g1; ++i) m[i] = (int)x[i] >= level;  // fewer than k candidates
     return;
   }
+
+#if BFAR_FP64
+  if (mode == MODE_LIMIT && vector_test) {
+    limit_row_prefix(x, m, bins, g0, g1, limit, est, train, guard, min_cells, prefix,
+                     as_double(inv_bits), as_double(a_bits), as_double(b_bits));
+    return;
+  }
+#endif
 
   if (mode == MODE_LIMIT) {
     // Sliding exact sums: the window bounds only move forward with i.
