@@ -296,9 +296,14 @@ TEST_P(BatchParity, NoAllocationOnceWarm) {
     BatchDetector batch(config, backend(), kAllOutputs, threads());
     std::vector<Detections> outs_u8, outs_f32;
     const long long before_warm_up = g_news.load();
-    for (int warm_up = 0; warm_up < 2; ++warm_up) {
+    // Warm up until a whole batch allocates nothing (at least twice): a
+    // oneTBB worker that joins the arena late allocates its own state once;
+    // an allocation per scan would never settle, and the test fails below.
+    for (int warm_up = 0; warm_up < 10; ++warm_up) {
+      const long long at = g_news.load();
       batch.detect(std::span(views_u8), outs_u8);
       batch.detect(std::span(views_f32), outs_f32);
+      if (warm_up >= 1 && g_news.load() == at) break;
     }
     // The counter sees the library's allocations (outputs, scratch): it can fail.
     ASSERT_GT(g_news.load() - before_warm_up, 0) << describe(config);
