@@ -3,6 +3,7 @@
 # embed_sources.cmake turns them into one C++ raw string, regenerated when a
 # .cl file changes.
 set(BFAR_CL_SOURCES
+  ${CMAKE_CURRENT_SOURCE_DIR}/kernels/common.cl
   ${CMAKE_CURRENT_SOURCE_DIR}/kernels/detect_u8.cl
   ${CMAKE_CURRENT_SOURCE_DIR}/kernels/detect_f64.cl)
 set(BFAR_CL_GENERATED ${CMAKE_CURRENT_BINARY_DIR}/cl_sources.cpp)

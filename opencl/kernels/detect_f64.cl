@@ -13,17 +13,6 @@
 #define MODE_FIXED 1
 #define MODE_KSTRONGEST 2
 
-#define EST_CA 0
-#define EST_GO 1
-#define EST_SO 2
-#define EST_OS 3
-#define EST_TM 4
-
-#define WINDOW(i)                                   \
-  le = (i) >= guard ? (i) - guard : 0u;             \
-  lb = le >= train ? le - train : 0u;               \
-  rb = min(bins, (i) + guard + 1u);                 \
-  re = min(bins, (i) + guard + 1u + train);
 
 // reference::threshold_of
 inline double threshold_of(int kind, double a, double b, double z) {
@@ -43,12 +32,7 @@ kernel void detect_f64(global const double* in, global const float* stored, glob
   const uint bins = info.x, g0 = info.y, g1 = info.z;
   global const double* v = in + row_off[r];
   global uchar* m = mask + row_off[r];
-  if (info.w == 0u || g0 >= g1) {
-    for (uint i = 0; i < bins; ++i) m[i] = 0;
-    return;
-  }
-  for (uint i = 0; i < g0; ++i) m[i] = 0;
-  for (uint i = g1; i < bins; ++i) m[i] = 0;
+  if (clear_outside_gate(m, info)) return;
   uint lb, le, rb, re;
 
   if (mode == MODE_FIXED) {

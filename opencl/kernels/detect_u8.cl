@@ -42,22 +42,24 @@ inline ushort16 scan16(ushort16 v) {
   return v;
 }
 
+// CA/GO/SO on exact side sums L (ml cells) and R (mr cells) of a possibly
+// truncated window. T(max(zl, zr)) = max(T(zl), T(zr)) as T is
+// nondecreasing, and likewise for min: GO/SO test each side against its own
+// table; with one side empty they are CA over the other.
+inline bool window_hit(int est, ulong L, ulong R, uint ml, uint mr, global const ulong* limit,
+                       uint xi) {
+  if (est == EST_CA || ml == 0u || mr == 0u) return (L + R) < limit[(ml + mr) * 256u + xi];
+  const bool left = L < limit[ml * 256u + xi];
+  const bool right = R < limit[mr * 256u + xi];
+  return est == EST_GO ? (left && right) : (left || right);
+}
+
 #define MODE_LIMIT 0
 #define MODE_OS 1
 #define MODE_TM 2
 #define MODE_LEVEL 3
 #define MODE_KSTRONGEST 4
 
-#define EST_CA 0
-#define EST_GO 1
-#define EST_SO 2
-
-// The training window of bin i (kernels/window.hpp): left [lb, le), right [rb, re).
-#define WINDOW(i)                                   \
-  le = (i) >= guard ? (i) - guard : 0u;             \
-  lb = le >= train ? le - train : 0u;               \
-  rb = min(bins, (i) + guard + 1u);                 \
-  re = min(bins, (i) + guard + 1u + train);
 
 #if BFAR_FP64
 // MODE_LIMIT for the raw domain with 2*train*255 < 2^16 and fp64 (the host
@@ -126,18 +128,7 @@ void limit_row_prefix(global const uchar* x, global uchar* m, uint bins, uint g0
     WINDOW(i);
     const uint ml = le - lb, mr = re - rb, n = ml + mr;
     const uint L = (ushort)(prefix[le] - prefix[lb]), R = (ushort)(prefix[re] - prefix[rb]);
-    const uint xi = x[i];
-    uchar hit = 0;
-    if (n >= min_cells) {
-      if (est == EST_CA || ml == 0u || mr == 0u) {
-        hit = (L + R) < limit[n * 256u + xi];
-      } else {
-        const uchar left = L < limit[ml * 256u + xi];
-        const uchar right = R < limit[mr * 256u + xi];
-        hit = est == EST_GO ? (left && right) : (left || right);
-      }
-    }
-    m[i] = hit;
+    m[i] = n >= min_cells && window_hit(est, L, R, ml, mr, limit, x[i]);
   }
 }
 #endif
@@ -154,12 +145,7 @@ kernel void detect_u8(global const uchar* in, global uchar* mask, global const u
   const uint bins = info.x, g0 = info.y, g1 = info.z;
   global const uchar* x = in + row_off[r];
   global uchar* m = mask + row_off[r];
-  if (info.w == 0u || g0 >= g1) {
-    for (uint i = 0; i < bins; ++i) m[i] = 0;
-    return;
-  }
-  for (uint i = 0; i < g0; ++i) m[i] = 0;
-  for (uint i = g1; i < bins; ++i) m[i] = 0;
+  if (clear_outside_gate(m, info)) return;
   uint lb, le, rb, re;
 
   if (mode == MODE_LEVEL) {
@@ -261,20 +247,7 @@ kernel void detect_u8(global const uchar* in, global uchar* mask, global const u
       while (cre < re) R += fixed[x[cre++]];
       while (crb < rb) R -= fixed[x[crb++]];
       const uint ml = le - lb, mr = re - rb, n = ml + mr;
-      const uint xi = x[i];
-      uchar hit = 0;
-      if (n >= min_cells) {
-        if (est == EST_CA || ml == 0u || mr == 0u) {
-          hit = (L + R) < limit[n * 256u + xi];
-        } else {
-          // T(max(zl, zr)) = max(T(zl), T(zr)) as T is nondecreasing, and
-          // likewise for min: test each side against its own table.
-          const uchar left = L < limit[ml * 256u + xi];
-          const uchar right = R < limit[mr * 256u + xi];
-          hit = est == EST_GO ? (left && right) : (left || right);
-        }
-      }
-      m[i] = hit;
+      m[i] = n >= min_cells && window_hit(est, L, R, ml, mr, limit, x[i]);
     }
     return;
   }
