@@ -69,11 +69,7 @@ void run_pfa(const PfaOptions& o) {
                             "pfa_ub", "noise_power", "pfa", "snr", "pd"})
       if (out.contains(key)) std::cout << std::left << std::setw(12) << key << out[key] << "\n";
   } catch (const ConfigError& e) {
-    static const std::map<std::string, std::string> options = {
-        {"scale", "--scale"}, {"offset", "--offset"}, {"noise_power", "--noise-power"},
-        {"snr", "--snr"},     {"pfa_ub", "--pfa-ub"}};
-    const auto it = options.find(e.field());
-    throw ConfigError(it != options.end() ? it->second : e.field(), e.value(), e.reason());
+    throw ConfigError(option_for_field(e.field()), e.value(), e.reason());
   }
 }
 

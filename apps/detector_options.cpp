@@ -1,5 +1,6 @@
 #include "bfar/apps/detector_options.hpp"
 
+#include <algorithm>
 #include <map>
 
 #include "bfar/kernels/error.hpp"
@@ -37,7 +38,10 @@ std::string option_for_field(const std::string& field) {
       {"z_min", "--zmin"},                {"min_range_m", "--min-range"},
       {"max_range_m", "--max-range"},     {"pfa_ub", "--pfa-ub"}};
   const auto it = options.find(field);
-  return it != options.end() ? it->second : "--" + field;
+  if (it != options.end()) return it->second;
+  std::string option = "--" + field;  // noise_power -> --noise-power
+  std::replace(option.begin(), option.end(), '_', '-');
+  return option;
 }
 
 DetectorConfig to_config(const DetectorOptions& o) {

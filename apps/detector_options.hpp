@@ -38,7 +38,8 @@ void add_detector_options(CLI::App& cmd, DetectorOptions& options);
 /// ConfigError naming the command-line option.
 DetectorConfig to_config(const DetectorOptions& options);
 
-/// The option that sets DetectorConfig field `field` ("train" -> "--train").
+/// The option that sets field `field` of DetectorConfig or of the threshold
+/// math ("train" -> "--train", "noise_power" -> "--noise-power").
 std::string option_for_field(const std::string& field);
 
 }  // namespace bfar::cli

@@ -39,12 +39,6 @@ constexpr const char* kExpectedDtypes = "expected uint8 ('|u1') or float32 ('<f4
   throw IoError(path.string(), std::move(problem));
 }
 
-std::string number_text(double value) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
-
 // Python's repr of a tuple of ints: "()", "(6,)", "(2, 3)".
 std::string shape_text(const std::vector<std::size_t>& shape) {
   std::string text = "(";

@@ -41,12 +41,6 @@ constexpr std::uint8_t kValidFlag = 255;
   throw IoError(path.string(), std::move(problem));
 }
 
-std::string number_text(double value) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
-
 void check_options(const OxfordReadOptions& options) {
   if (!(options.resolution_m > 0.0) || !std::isfinite(options.resolution_m))
     throw ConfigError("resolution_m", number_text(options.resolution_m),

@@ -19,12 +19,6 @@ Enum parse_enum(std::string_view text, std::string_view field, const Enum (&valu
   throw ConfigError(std::string(field), std::string(text), "expected one of " + expected);
 }
 
-std::string number(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
 void require(bool ok, const char* field, const std::string& value, const std::string& reason) {
   if (!ok) throw ConfigError(field, value, reason);
 }
@@ -80,17 +74,17 @@ Domain parse_domain(std::string_view text, std::string_view field) {
 
 void validate(const DetectorConfig& c) {
   const auto finite = [](double v) { return std::isfinite(v); };
-  require(!std::isnan(c.min_range_m) && c.min_range_m >= 0.0, "min_range_m", number(c.min_range_m),
+  require(!std::isnan(c.min_range_m) && c.min_range_m >= 0.0, "min_range_m", number_text(c.min_range_m),
           "must be >= 0");
   require(!std::isnan(c.max_range_m) && c.max_range_m > c.min_range_m, "max_range_m",
-          number(c.max_range_m), "must be greater than min_range_m = " + number(c.min_range_m));
+          number_text(c.max_range_m), "must be greater than min_range_m = " + number_text(c.min_range_m));
   switch (c.detector) {
     case DetectorKind::kstrongest:
       require(c.k >= 1, "k", std::to_string(c.k), "must be >= 1");
-      require(finite(c.z_min), "z_min", number(c.z_min), "must be finite");
+      require(finite(c.z_min), "z_min", number_text(c.z_min), "must be finite");
       return;
     case DetectorKind::fixed:
-      require(finite(c.offset), "offset", number(c.offset), "must be finite");
+      require(finite(c.offset), "offset", number_text(c.offset), "must be finite");
       return;
     case DetectorKind::bfar:
     case DetectorKind::cfar:
@@ -103,10 +97,10 @@ void validate(const DetectorConfig& c) {
   const int min_cells = c.resolved_min_train_cells();
   require(min_cells >= 1 && min_cells <= n, "min_train_cells", std::to_string(min_cells),
           "must be in [1, 2*train = " + std::to_string(n) + "]");
-  require(finite(c.scale) && c.scale >= 0.0, "scale", number(c.scale), "must be finite and >= 0");
-  require(finite(c.offset), "offset", number(c.offset), "must be finite");
+  require(finite(c.scale) && c.scale >= 0.0, "scale", number_text(c.scale), "must be finite and >= 0");
+  require(finite(c.offset), "offset", number_text(c.offset), "must be finite");
   if (c.detector == DetectorKind::cfar)
-    require(c.offset == 0.0, "offset", number(c.offset),
+    require(c.offset == 0.0, "offset", number_text(c.offset),
             "CA-CFAR has no offset (b = 0); use detector bfar for T = a*Z + b");
   if (c.estimator == EstimatorKind::os) {
     const int rank = c.resolved_rank();

@@ -5,11 +5,20 @@
 // file and the problem) so a caller can show it to a user unchanged.
 #pragma once
 
+#include <charconv>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
 namespace bfar {
+
+/// The shortest text that reads back as `value` ("0.5", "1e-07", "nan"):
+/// how error messages show a number.
+inline std::string number_text(double value) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
 
 /// Base of every exception the library throws.
 class Error : public std::runtime_error {

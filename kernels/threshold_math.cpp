@@ -84,12 +84,6 @@
 namespace bfar {
 namespace {
 
-std::string number(double value) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
-
 std::string cells_text(WindowCells cells) {
   return std::to_string(cells.left) + "+" + std::to_string(cells.right);
 }
@@ -142,29 +136,29 @@ void check_convention(Convention convention) {
 
 void check_scale(double a) {
   if (!(std::isfinite(a) && a >= 0.0))
-    throw ConfigError("scale", number(a), "must be finite and >= 0");
+    throw ConfigError("scale", number_text(a), "must be finite and >= 0");
 }
 
 void check_offset(double b) {
   if (!(std::isfinite(b) && b >= 0.0))
-    throw ConfigError("offset", number(b),
+    throw ConfigError("offset", number_text(b),
                       "must be finite and >= 0 (Pfa = Pfa_ub * exp(-b/mu) assumes a*Z + b >= 0)");
 }
 
 void check_noise_power(double mu) {
   if (!(std::isfinite(mu) && mu > 0.0))
-    throw ConfigError("noise_power", number(mu),
+    throw ConfigError("noise_power", number_text(mu),
                       "must be finite and > 0 (mean noise power, in power units)");
 }
 
 void check_snr(double snr) {
   if (!(std::isfinite(snr) && snr >= 0.0))
-    throw ConfigError("snr", number(snr), "must be finite and >= 0 (linear, not dB)");
+    throw ConfigError("snr", number_text(snr), "must be finite and >= 0 (linear, not dB)");
 }
 
 void check_target(double target) {
   if (!(target > 0.0 && target <= 1.0))
-    throw ConfigError("pfa_ub", number(target), "must be in (0, 1]");
+    throw ConfigError("pfa_ub", number_text(target), "must be in (0, 1]");
 }
 
 void check_common(const Estimator& e, WindowCells cells, Convention convention) {
@@ -352,7 +346,7 @@ double log_mgf(const Estimator& e, WindowCells cells, double t) noexcept {
 }
 
 [[noreturn]] void unreachable_target(double target, const std::string& smallest) {
-  throw ConfigError("pfa_ub", number(target),
+  throw ConfigError("pfa_ub", number_text(target),
                     "below the smallest Pfa_ub a finite scale reaches with this estimator and "
                     "window (" +
                         smallest + ")");
@@ -372,8 +366,8 @@ double solve_scale(const Estimator& e, WindowCells cells, double target, double 
       hi = 2.0 * lo;
       if (!std::isfinite(hi)) {
         const double largest = std::numeric_limits<double>::max();
-        unreachable_target(target, "Pfa_ub(" + number(largest) +
-                                       ") = " + number(std::exp(log_mgf(e, cells, largest))));
+        unreachable_target(target, "Pfa_ub(" + number_text(largest) +
+                                       ") = " + number_text(std::exp(log_mgf(e, cells, largest))));
       }
       f_hi = f(hi);
     }
@@ -566,8 +560,8 @@ double scale_for_pfa_ub(const Estimator& estimator, WindowCells cells, double ta
   if (ca) {
     if (!std::isfinite(a_ca))
       unreachable_target(
-          target, "Pfa_ub(" + number(std::numeric_limits<double>::max()) +
-                      ") = " + number(std::exp(log_mgf_ca(n, std::numeric_limits<double>::max()))));
+          target, "Pfa_ub(" + number_text(std::numeric_limits<double>::max()) +
+                      ") = " + number_text(std::exp(log_mgf_ca(n, std::numeric_limits<double>::max()))));
     a_mean = a_ca;
   } else {
     const double guess = std::isfinite(a_ca) && a_ca > 0.0 ? a_ca : 1.0;
