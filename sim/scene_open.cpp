@@ -22,7 +22,7 @@ Route make_route(Xoshiro256pp& rng, double length) {
   while (route.length() < length) {
     const double radius = rng.uniform(120.0, 450.0);
     const double angle = rng.uniform(10.0, 50.0) * kPi / 180.0 * (rng.bernoulli(0.5) ? 1.0 : -1.0);
-    route.add_turn(angle, radius);
+    route.add_smooth_turn(angle, radius, kTransitionPerRadius * radius);
     route.add_line(rng.uniform(100.0, 350.0));
   }
   return route;

@@ -96,10 +96,16 @@ Route make_route(const Grid& g, Xoshiro256pp& rng, double length, std::vector<St
         qx = cx - kLane * d.dy;
         qy = cy + kLane * nd.dx;
       }
+      // A right-angle clothoid turn is symmetric: it reaches `reach` metres
+      // along the old direction and as far along the new one, so starting it
+      // `reach` before the corner ends it on the new lane line.
+      const double angle = action == 1 ? 0.5 * kPi : -0.5 * kPi;
+      const double transition = kTransitionPerRadius * radius;
+      const double reach = smooth_turn_end(angle, radius, transition).x;
       const double to_corner = (qx - px) * d.dx + (qy - py) * d.dy;
-      route.add_line(std::max(0.0, to_corner - radius));
-      route.add_turn(action == 1 ? 0.5 * kPi : -0.5 * kPi, radius);
-      px = qx + radius * nd.dx, py = qy + radius * nd.dy;
+      route.add_line(std::max(0.0, to_corner - reach));
+      route.add_smooth_turn(angle, radius, transition);
+      px = qx + reach * nd.dx, py = qy + reach * nd.dy;
       d = nd;
     }
     ni += d.dx, nk += d.dy;

@@ -2,7 +2,7 @@
 # Oxford scans, and the Oxford folder writer.
 bfar_test(sim_tests
   SOURCES sim/simulator_test.cpp sim/statistics_test.cpp sim/sequence_writer_test.cpp
-          sim/fidelity_test.cpp
+          sim/fidelity_test.cpp sim/route_test.cpp
   DEPS bfar::sim bfar::io)
 if(BFAR_BUILD_APPS)
   # `bfar simulate`, run against the built binary.
