@@ -16,7 +16,7 @@ namespace bfar::cli {
 namespace {
 
 // Bump when the simulator's output changes, so old caches are not reused.
-constexpr int kSimCacheVersion = 2;
+constexpr int kSimCacheVersion = 3;
 
 std::string compact(double v) {
   std::ostringstream s;
@@ -78,7 +78,8 @@ NamedDetector bfar_with(double a, double b) {
   c.offset = b;
   validate(c);
   return {"bfar-a" + compact(a) + "-b" + compact(b), c,
-          "BFAR CA 10+2 per side, raw, a=" + compact(a) + " b=" + compact(b)};
+          "BFAR CA " + std::to_string(c.train) + "+" + std::to_string(c.guard) + " per side, " +
+              std::string(to_string(c.domain)) + ", a=" + compact(a) + " b=" + compact(b)};
 }
 
 NamedDetector paper_bfar() {
