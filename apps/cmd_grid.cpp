@@ -55,9 +55,9 @@ struct GridCommand {
   std::string a, pfa_ub, b;
   std::string pfa_convention = "exact";
   std::string estimator = "ca";
-  std::string domain = "raw";
-  int train = 10;
-  int guard = 2;
+  std::string domain{to_string(eval::GridSpec::paper_window().domain)};
+  int train = eval::GridSpec::paper_window().train;
+  int guard = eval::GridSpec::paper_window().guard;
   std::optional<int> min_train, rank;
   std::vector<int> trim;
   double min_range = 0.0;

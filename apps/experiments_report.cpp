@@ -334,7 +334,7 @@ class Report {
           "Across sequences: the **mean of sequences** (each weighted equally). A drift of "
           "about 100 % means the odometry lost track (the estimate stood still).\n\n"
        << "Detectors: BFAR `T = a·Z + b`, CA over 10 training + 2 guard cells per side (N = 20) "
-          "on the raw counts, `a` on the window mean, Pfa_ub in the paper's convention "
+          "on the amplitude `10^(x/40)` (the authors' implementation), `a` on the window mean, Pfa_ub in the paper's convention "
           "(1 + a)^-20 (see README, *Threshold math*); CA-CFAR `T = a·Z` in the power domain "
           "(exact Pfa for exponential speckle) with 2 guard cells per side; k-strongest with "
        << kstrongest_run().label << " (the preset's CFEAR filter).\n\n"

@@ -78,7 +78,7 @@ DetectorConfig GridSpec::paper_window() {
   c.estimator = EstimatorKind::ca;
   c.train = 10;
   c.guard = 2;
-  c.domain = Domain::raw;
+  c.domain = Domain::amplitude;
   return c;
 }
 

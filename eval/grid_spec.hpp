@@ -69,11 +69,17 @@ struct GridSpec {
   std::vector<double> b;       ///< offsets, in the detector's domain units, each >= 0
   /// Estimator, window, domain, range gate of every cell; detector must be
   /// bfar; scale and offset are replaced by each cell's (a, b). Default: the
-  /// paper's window, CA over 10 training + 2 guard cells per side, raw counts.
+  /// paper's window, CA over 10 training + 2 guard cells per side, amplitude.
   DetectorConfig detector = paper_window();
   GridMetric metric = GridMetric::trans;
 
-  /// BFAR, CA, train 10, guard 2, raw: N = 20 training cells in all.
+  /// BFAR, CA, train 10, guard 2, amplitude domain 10^(x/40): N = 20
+  /// training cells in all (paper §IV). The domain is the authors' own
+  /// implementation's (CFEAR-BFAR's AzimuthBFAR takes both the cell and the
+  /// window mean to 10^(x/40)); the paper does not name one, but its b axis
+  /// (5..60, "fixed level b = 40 gives the smallest ATE") only makes sense
+  /// there: b = 40 is 64 raw counts, next to CFEAR's z_min = 60..70, whereas
+  /// 40 raw counts sits inside Oxford's noise tail (99th percentile 73-76).
   static DetectorConfig paper_window();
 };
 

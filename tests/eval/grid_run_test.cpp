@@ -78,11 +78,7 @@ TEST_F(GridRunTest, JobsEqualOneOffRuns) {
     const io::Sequence& seq = *seqs[j % 2];
     RunOptions one_off;
     one_off.odometry = test::test_odometry();
-    one_off.odometry.detector.detector = DetectorKind::bfar;
-    one_off.odometry.detector.estimator = EstimatorKind::ca;
-    one_off.odometry.detector.train = 10;
-    one_off.odometry.detector.guard = 2;
-    one_off.odometry.detector.domain = Domain::raw;
+    one_off.odometry.detector = GridSpec::paper_window();
     one_off.odometry.detector.scale = a;
     one_off.odometry.detector.offset = 20.0;
     one_off.evaluation = test::short_evaluation();

@@ -119,7 +119,7 @@ TEST(GridSpec, PointsAreAOuterBInnerAndCarryTheDetector) {
   EXPECT_EQ(d.offset, 15.0);
   EXPECT_EQ(d.train, 10);
   EXPECT_EQ(d.guard, 2);
-  EXPECT_EQ(d.domain, Domain::raw);
+  EXPECT_EQ(d.domain, Domain::amplitude);
 }
 
 GridRow sample_row() {
