@@ -11,3 +11,9 @@ bfar_target_defaults(bfar_benchmarks)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bfar_build_type)
 target_compile_definitions(bfar_bench PRIVATE
   "BFAR_BENCH_BUILD=\"${CMAKE_BUILD_TYPE}: ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bfar_build_type}} $<JOIN:$<TARGET_PROPERTY:bfar_bench,COMPILE_OPTIONS>, >\"")
+
+# Odometry throughput (single-threaded scans/s and the stage breakdown).
+add_executable(bfar_odometry_benchmarks odometry_benchmarks.cpp)
+target_link_libraries(bfar_odometry_benchmarks PRIVATE bfar::odometry bfar::sim bfar::eval
+                      benchmark::benchmark)
+bfar_target_defaults(bfar_odometry_benchmarks)

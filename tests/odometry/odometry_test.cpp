@@ -314,43 +314,5 @@ TEST(Odometry, ASeededVelocityDrivesThePrediction) {
   EXPECT_EQ(odometry.velocity().vx, 8.0);
 }
 
-// Throughput on Oxford-size scans, run by hand:
-//   odometry_tests --gtest_also_run_disabled_tests --gtest_filter='*Throughput*'
-// 400 x 3768 bins (165 m) of the same street, 9 rays over a 1.8 deg beam and
-// +-8-bin range sidelobes, so each scan has about 9k k-strongest points.
-TEST(OdometryThroughput, DISABLED_Cfear3OnOxfordSizeScans) {
-  test::RadarModel model;
-  model.bins = 3768;
-  model.beam_rays = 9;
-  model.spread_bins = 8.0;
-  const std::size_t n = 40;
-  const Sequence s = render_sequence(n, model, 5);
-  for (const char* name : {"cfear3", "cfear2", "cfear1"}) {
-    Odometry odometry(preset(name));
-    StageTimings sum;
-    double points = 0.0, surface = 0.0, error = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const OdometryStep step = odometry.process(s.scans[i].view(), s.stamps[i]);
-      if (i == 0) continue;  // warm-up (allocation of every buffer)
-      sum.detect_ms += step.timings.detect_ms;
-      sum.points_ms += step.timings.points_ms;
-      sum.motion_comp_ms += step.timings.motion_comp_ms;
-      sum.surface_ms += step.timings.surface_ms;
-      sum.registration_ms += step.timings.registration_ms;
-      sum.total_ms += step.timings.total_ms;
-      points += static_cast<double>(step.points);
-      surface += static_cast<double>(step.surface_points);
-      error = io::between(s.truth[i], step.pose).translation_norm();
-    }
-    const double k = static_cast<double>(n - 1);
-    std::cout << name << ": " << 1000.0 * k / sum.total_ms << " scans/s, per scan " << sum.total_ms / k
-              << " ms = detect " << sum.detect_ms / k << " + points " << sum.points_ms / k
-              << " + motion " << sum.motion_comp_ms / k << " + surface " << sum.surface_ms / k
-              << " + registration " << sum.registration_ms / k << " (+ rest); points "
-              << points / k << ", surface points " << surface / k << ", end error " << error
-              << " m over " << s.path_m << " m\n";
-  }
-}
-
 }  // namespace
 }  // namespace bfar::odometry
