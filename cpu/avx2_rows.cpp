@@ -239,10 +239,88 @@ std::size_t direct_test_f64(const double* v, std::size_t lo, std::size_t hi, int
   return direct_test<WindowStat::sum>(v, lo, hi, train, guard, inv_cells, a, b, mask);
 }
 
+// Gather fixed[x] for four cells, scan them in the register (lane i gets
+// lane i-1, then lanes i-2..i-3), add the running total.
+void prefix_u64(const std::uint8_t* x, std::size_t n, const std::uint64_t* fixed,
+                std::uint64_t* p) {
+  const auto* table = reinterpret_cast<const long long*>(fixed);
+  const __m256i zero = _mm256_setzero_si256();
+  __m256i carry = zero;
+  p[0] = 0;
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    int four;
+    __builtin_memcpy(&four, x + i, 4);
+    const __m128i index = _mm_cvtepu8_epi32(_mm_cvtsi32_si128(four));
+    __m256i v = _mm256_i32gather_epi64(table, index, 8);
+    // Up one lane (lane 0 zero), then up two lanes (lanes 0, 1 zero).
+    v = _mm256_add_epi64(v, _mm256_blend_epi32(_mm256_permute4x64_epi64(v, 0x90), zero, 0x03));
+    v = _mm256_add_epi64(v, _mm256_blend_epi32(_mm256_permute4x64_epi64(v, 0x40), zero, 0x0F));
+    v = _mm256_add_epi64(v, carry);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(p + i + 1), v);
+    carry = _mm256_permute4x64_epi64(v, 0xFF);
+  }
+  for (; i < n; ++i) p[i + 1] = p[i] + fixed[x[i]];
+}
+
+// Four 64-bit lanes per vector. AVX2 compares 64-bit lanes only as signed
+// numbers, so both sides are offset by 2^63 first (sums may pass 2^63 in the
+// power domain with wide windows).
+inline __m256i less_u64(__m256i a, __m256i b) {
+  const __m256i bias = _mm256_set1_epi64x(static_cast<long long>(0x8000000000000000ull));
+  return _mm256_cmpgt_epi64(_mm256_xor_si256(b, bias), _mm256_xor_si256(a, bias));
+}
+
+template <WindowStat Stat>
+std::size_t limit_test_64(const std::uint8_t* x, const std::uint64_t* p, std::size_t lo,
+                          std::size_t hi, int train, int guard, const std::uint64_t* limit,
+                          std::uint8_t* mask) {
+  const std::size_t t = static_cast<std::size_t>(train), g = static_cast<std::size_t>(guard);
+  const auto load = [p](std::size_t k) {
+    return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + k));
+  };
+  const auto* table = reinterpret_cast<const long long*>(limit);
+  std::size_t i = lo;
+  for (; i < hi; i += 4) {
+    if (i + 4 > hi) {  // one overlapping vector instead of a scalar tail
+      if (hi - lo < 4) break;
+      i = hi - 4;
+    }
+    const __m256i left = _mm256_sub_epi64(load(i - g), load(i - g - t));
+    const __m256i right = _mm256_sub_epi64(load(i + g + t + 1), load(i + g + 1));
+    __m256i u;
+    if constexpr (Stat == WindowStat::sum) u = _mm256_add_epi64(left, right);
+    else if constexpr (Stat == WindowStat::max_side) u = _mm256_blendv_epi8(left, right, less_u64(left, right));
+    else u = _mm256_blendv_epi8(right, left, less_u64(left, right));
+    int four;
+    __builtin_memcpy(&four, x + i, 4);
+    const __m128i index = _mm_cvtepu8_epi32(_mm_cvtsi32_si128(four));
+    const __m256i lim = _mm256_i32gather_epi64(table, index, 8);
+    const unsigned hit =
+        static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(less_u64(u, lim))));
+    for (int k = 0; k < 4; ++k) mask[i + static_cast<std::size_t>(k)] = (hit >> k) & 1u;
+  }
+  return i;
+}
+
+std::size_t limit_test_u64(const std::uint8_t* x, const std::uint64_t* p, std::size_t lo,
+                           std::size_t hi, int train, int guard, WindowStat stat,
+                           const std::uint64_t* limit, std::uint8_t* mask) {
+  switch (stat) {
+    case WindowStat::max_side:
+      return limit_test_64<WindowStat::max_side>(x, p, lo, hi, train, guard, limit, mask);
+    case WindowStat::min_side:
+      return limit_test_64<WindowStat::min_side>(x, p, lo, hi, train, guard, limit, mask);
+    case WindowStat::sum: break;
+  }
+  return limit_test_64<WindowStat::sum>(x, p, lo, hi, train, guard, limit, mask);
+}
+
 }  // namespace
 
 const RowOps& avx2_row_ops() {
-  static const RowOps ops{prefix_u16, limit_test_u16, rank_test_u8, direct_test_f64};
+  static const RowOps ops{prefix_u16, limit_test_u16, prefix_u64, limit_test_u64, rank_test_u8,
+                          direct_test_f64};
   return ops;
 }
 

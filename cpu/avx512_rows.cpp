@@ -112,6 +112,70 @@ std::size_t limit_test_u16(const std::uint8_t* x, const std::uint16_t* p, std::s
   return limit_test<WindowStat::sum>(x, p, lo, hi, train, guard, test, mask);
 }
 
+// Gather fixed[x] for eight cells, scan them in the register (three shifted
+// adds: lane i gets the lanes i-1, i-2..i-3, i-4..i-7), add the running total.
+void prefix_u64(const std::uint8_t* x, std::size_t n, const std::uint64_t* fixed,
+                std::uint64_t* p) {
+  const __m512i zero = _mm512_setzero_si512();
+  const __m512i last = _mm512_set1_epi64(7);
+  __m512i carry = zero;
+  p[0] = 0;
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    const __m256i index = _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(x + i)));
+    __m512i v = _mm512_i32gather_epi64(index, fixed, 8);
+    v = _mm512_add_epi64(v, _mm512_alignr_epi64(v, zero, 7));
+    v = _mm512_add_epi64(v, _mm512_alignr_epi64(v, zero, 6));
+    v = _mm512_add_epi64(v, _mm512_alignr_epi64(v, zero, 4));
+    v = _mm512_add_epi64(v, carry);
+    _mm512_storeu_si512(p + i + 1, v);
+    carry = _mm512_permutexvar_epi64(last, v);
+  }
+  for (; i < n; ++i) p[i + 1] = p[i] + fixed[x[i]];
+}
+
+// Eight 64-bit lanes per vector; the limit of each cell is gathered from
+// the 256-entry table by its byte.
+template <WindowStat Stat>
+std::size_t limit_test_64(const std::uint8_t* x, const std::uint64_t* p, std::size_t lo,
+                          std::size_t hi, int train, int guard, const std::uint64_t* limit,
+                          std::uint8_t* mask) {
+  const std::size_t t = static_cast<std::size_t>(train), g = static_cast<std::size_t>(guard);
+  const __m512i one = _mm512_set1_epi64(1);
+  std::size_t i = lo;
+  for (; i < hi; i += 8) {
+    if (i + 8 > hi) {  // one overlapping vector instead of a scalar tail
+      if (hi - lo < 8) break;
+      i = hi - 8;
+    }
+    const __m512i left = _mm512_sub_epi64(_mm512_loadu_si512(p + i - g), _mm512_loadu_si512(p + i - g - t));
+    const __m512i right = _mm512_sub_epi64(_mm512_loadu_si512(p + i + g + t + 1), _mm512_loadu_si512(p + i + g + 1));
+    __m512i u;
+    if constexpr (Stat == WindowStat::sum) u = _mm512_add_epi64(left, right);
+    else if constexpr (Stat == WindowStat::max_side) u = _mm512_max_epu64(left, right);
+    else u = _mm512_min_epu64(left, right);
+    const __m256i index = _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(x + i)));
+    const __m512i lim = _mm512_i32gather_epi64(index, limit, 8);
+    const __mmask8 hit = _mm512_cmplt_epu64_mask(u, lim);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(mask + i),
+                     _mm512_cvtepi64_epi8(_mm512_maskz_mov_epi64(hit, one)));
+  }
+  return i;
+}
+
+std::size_t limit_test_u64(const std::uint8_t* x, const std::uint64_t* p, std::size_t lo,
+                           std::size_t hi, int train, int guard, WindowStat stat,
+                           const std::uint64_t* limit, std::uint8_t* mask) {
+  switch (stat) {
+    case WindowStat::max_side:
+      return limit_test_64<WindowStat::max_side>(x, p, lo, hi, train, guard, limit, mask);
+    case WindowStat::min_side:
+      return limit_test_64<WindowStat::min_side>(x, p, lo, hi, train, guard, limit, mask);
+    case WindowStat::sum: break;
+  }
+  return limit_test_64<WindowStat::sum>(x, p, lo, hi, train, guard, limit, mask);
+}
+
 // q[x] for 64 byte lanes: sixteen in-lane 16-entry shuffles, one per high nibble.
 struct Q256 {
   __m512i t[16];
@@ -268,7 +332,8 @@ std::size_t direct_test_f64(const double* v, std::size_t lo, std::size_t hi, int
 }  // namespace
 
 const RowOps& avx512_row_ops() {
-  static const RowOps ops{prefix_u16, limit_test_u16, rank_test_u8, direct_test_f64};
+  static const RowOps ops{prefix_u16, limit_test_u16, prefix_u64, limit_test_u64, rank_test_u8,
+                          direct_test_f64};
   return ops;
 }
 

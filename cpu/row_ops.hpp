@@ -38,6 +38,18 @@ struct RowOps {
                                 std::size_t hi, int train, int guard, WindowStat stat,
                                 const LimitTest& test, std::uint8_t* mask);
 
+  /// p[0] = 0, p[i+1] = p[i] + fixed[x[i]] (mod 2^64) for i < n: the exact
+  /// fixed-point prefix sums of any domain (DomainTable::fixed, 256 entries).
+  void (*prefix_u64)(const std::uint8_t* x, std::size_t n, const std::uint64_t* fixed,
+                     std::uint64_t* p);
+
+  /// The same test on exact 64-bit fixed-point prefix sums (any domain, any
+  /// window: DomainTable::fixed): U(i) from p as above (differences mod
+  /// 2^64) and mask[i] = U(i) < limit[x[i]] (256 entries, unsigned compare).
+  std::size_t (*limit_test_u64)(const std::uint8_t* x, const std::uint64_t* p, std::size_t lo,
+                                std::size_t hi, int train, int guard, WindowStat stat,
+                                const std::uint64_t* limit, std::uint8_t* mask);
+
   /// OS by rank counting, for i in [lo, hi) with full windows (2*train <= 255).
   /// The rank-th smallest training cell is <= q[x] exactly when at least
   /// `rank` training cells are <= q[x], so

@@ -245,8 +245,10 @@ class SimdKernel final : public Kernel {
   std::size_t limit64_row(const std::uint8_t* x, std::size_t bins, std::size_t f0, std::size_t f1,
                           std::uint8_t* mask) {
     p64_.resize(bins + 1);
-    p64_[0] = 0;
-    for (std::size_t i = 0; i < bins; ++i) p64_[i + 1] = p64_[i] + table_.fixed[x[i]];
+    ops_.prefix_u64(x, bins, table_.fixed.data(), p64_.data());
+    const std::size_t done = ops_.limit_test_u64(x, p64_.data(), f0, f1, c_.train, c_.guard,
+                                                 stat_, limit64_.data(), mask);
+    if (done == f1) return f1;
     const std::size_t t = static_cast<std::size_t>(c_.train), g = static_cast<std::size_t>(c_.guard);
     const std::uint64_t* p = p64_.data();
     for (std::size_t i = f0; i < f1; ++i) {
