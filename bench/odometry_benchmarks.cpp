@@ -70,12 +70,7 @@ void run_odometry(benchmark::State& state, const bfar::odometry::OdometryConfig&
     odometry.reset();
     for (std::size_t i = 0; i < in.scans.size(); ++i) {
       const bfar::odometry::OdometryStep step = odometry.process(in.scans[i].view(), in.stamps[i]);
-      sum.detect_ms += step.timings.detect_ms;
-      sum.points_ms += step.timings.points_ms;
-      sum.motion_comp_ms += step.timings.motion_comp_ms;
-      sum.surface_ms += step.timings.surface_ms;
-      sum.registration_ms += step.timings.registration_ms;
-      sum.total_ms += step.timings.total_ms;
+      sum += step.timings;
       detections += static_cast<double>(step.points);
       surface += static_cast<double>(step.surface_points);
       benchmark::DoNotOptimize(step.pose);
@@ -84,12 +79,13 @@ void run_odometry(benchmark::State& state, const bfar::odometry::OdometryConfig&
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(scans));
   const double n = static_cast<double>(scans);
-  state.counters["detect_ms"] = sum.detect_ms / n;
-  state.counters["points_ms"] = sum.points_ms / n;
-  state.counters["motion_ms"] = sum.motion_comp_ms / n;
-  state.counters["surface_ms"] = sum.surface_ms / n;
-  state.counters["registration_ms"] = sum.registration_ms / n;
-  state.counters["total_ms"] = sum.total_ms / n;
+  const bfar::odometry::StageTimings mean = sum / n;
+  state.counters["detect_ms"] = mean.detect_ms;
+  state.counters["points_ms"] = mean.points_ms;
+  state.counters["motion_ms"] = mean.motion_comp_ms;
+  state.counters["surface_ms"] = mean.surface_ms;
+  state.counters["registration_ms"] = mean.registration_ms;
+  state.counters["total_ms"] = mean.total_ms;
   state.counters["detect_share_pct"] = 100.0 * sum.detect_ms / sum.total_ms;
   state.counters["detections"] = detections / n;
   state.counters["surface_points"] = surface / n;

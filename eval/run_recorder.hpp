@@ -30,21 +30,14 @@ class RunRecorder {
     r_.keyframes += step.keyframe ? 1 : 0;
     detections_ += static_cast<double>(step.points);
     surface_ += static_cast<double>(step.surface_points);
-    const auto& t = step.timings;
-    sums_.detect_ms += t.detect_ms;
-    sums_.points_ms += t.points_ms;
-    sums_.motion_comp_ms += t.motion_comp_ms;
-    sums_.surface_ms += t.surface_ms;
-    sums_.registration_ms += t.registration_ms;
-    sums_.total_ms += t.total_ms;
+    sums_ += step.timings;
   }
 
   void finish(const EvaluationConfig& evaluation) {
     const double n = r_.frames == 0 ? 1.0 : static_cast<double>(r_.frames);
     r_.mean_detections = detections_ / n;
     r_.mean_surface_points = surface_ / n;
-    r_.stage_ms = {sums_.detect_ms / n,  sums_.points_ms / n,       sums_.motion_comp_ms / n,
-                   sums_.surface_ms / n, sums_.registration_ms / n, sums_.total_ms / n};
+    r_.stage_ms = sums_ / n;
     r_.hz = r_.stage_ms.total_ms > 0.0 ? 1000.0 / r_.stage_ms.total_ms : 0.0;
     // The estimate on the scans that have ground truth, paired by stamp.
     if (gt_estimate_.size() >= 2)
@@ -57,7 +50,7 @@ class RunRecorder {
   RunResult& r_;
   Trajectory gt_estimate_;
   double detections_ = 0.0, surface_ = 0.0;
-  StageMeans sums_;
+  odometry::StageTimings sums_;
 };
 
 }  // namespace bfar::eval

@@ -57,10 +57,8 @@ struct RunOptions {
 };
 
 /// Per-stage means over the run's scans, in milliseconds.
-struct StageMeans {
-  double detect_ms = 0, points_ms = 0, motion_comp_ms = 0, surface_ms = 0, registration_ms = 0,
-         total_ms = 0;
-};
+/// Per-scan means of the odometry's stage timings.
+using StageMeans = odometry::StageTimings;
 
 struct RunResult {
   std::string sequence;          ///< the folder's name

@@ -64,6 +64,21 @@ struct StageTimings {
   double surface_ms = 0.0;
   double registration_ms = 0.0;  ///< association + Ceres, all rounds
   double total_ms = 0.0;         ///< all of the above plus bookkeeping
+
+  /// Sums and means over scans (run reports, benchmarks).
+  StageTimings& operator+=(const StageTimings& o) noexcept {
+    detect_ms += o.detect_ms;
+    points_ms += o.points_ms;
+    motion_comp_ms += o.motion_comp_ms;
+    surface_ms += o.surface_ms;
+    registration_ms += o.registration_ms;
+    total_ms += o.total_ms;
+    return *this;
+  }
+  StageTimings operator/(double n) const noexcept {
+    return {detect_ms / n,  points_ms / n,       motion_comp_ms / n,
+            surface_ms / n, registration_ms / n, total_ms / n};
+  }
 };
 
 struct OdometryStep {
