@@ -20,13 +20,14 @@ include(cmake/bfar_helpers.cmake)
 # the build tree gets include/bfar/<folder> links to the source folders.
 set(BFAR_INCLUDE_ROOT ${CMAKE_BINARY_DIR}/include)
 file(MAKE_DIRECTORY ${BFAR_INCLUDE_ROOT}/bfar)
-foreach(folder kernels cpu opencl io sim odometry eval bench apps)
+foreach(folder core detector cpu opencl io sim odometry eval bench apps)
   if(NOT EXISTS ${BFAR_INCLUDE_ROOT}/bfar/${folder})
     file(CREATE_LINK ${CMAKE_SOURCE_DIR}/${folder} ${BFAR_INCLUDE_ROOT}/bfar/${folder} SYMBOLIC)
   endif()
 endforeach()
 
-add_subdirectory(kernels)
+add_subdirectory(core)
+add_subdirectory(detector)
 add_subdirectory(cpu)
 # OpenCL: AUTO builds it when find_package(OpenCL) succeeds, ON requires it.
 set(BFAR_HAVE_OPENCL OFF)

@@ -24,7 +24,7 @@ add_executable(bfar
   odometry_outputs.cpp
   progress.cpp
   scan_picture.cpp)
-target_link_libraries(bfar PRIVATE bfar::bench bfar::cpu bfar::eval bfar::odometry bfar::sim bfar::io bfar::kernels CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(bfar PRIVATE bfar::bench bfar::eval bfar::odometry bfar::sim bfar::io bfar::detector CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(bfar PRIVATE ${BFAR_INCLUDE_ROOT})
 target_compile_definitions(bfar PRIVATE BFAR_VERSION="${PROJECT_VERSION}")
 bfar_target_defaults(bfar)

@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bfar/apps/commands.hpp"
-#include "bfar/kernels/registry.hpp"
+#include "bfar/detector/registry.hpp"
 #if BFAR_HAVE_OPENCL
 #include "bfar/opencl/opencl_backend.hpp"
 #endif

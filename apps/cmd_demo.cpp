@@ -13,9 +13,9 @@
 
 #include "bfar/apps/commands.hpp"
 #include "bfar/apps/demo_scan.hpp"
-#include "bfar/kernels/detector.hpp"
-#include "bfar/kernels/registry.hpp"
-#include "bfar/kernels/threshold_math.hpp"
+#include "bfar/detector/detector.hpp"
+#include "bfar/detector/registry.hpp"
+#include "bfar/core/threshold_math.hpp"
 
 namespace bfar::cli {
 namespace {

@@ -17,14 +17,14 @@
 
 #include "bfar/apps/commands.hpp"
 #include "bfar/apps/detector_options.hpp"
-#include "bfar/cpu/batch.hpp"
+#include "bfar/detector/batch_detector.hpp"
 #include "bfar/io/any_scan.hpp"
 #include "bfar/io/atomic_file.hpp"
 #include "bfar/io/npy.hpp"
 #include "bfar/io/scan_file.hpp"
-#include "bfar/kernels/detector.hpp"
-#include "bfar/kernels/error.hpp"
-#include "bfar/kernels/registry.hpp"
+#include "bfar/detector/detector.hpp"
+#include "bfar/core/error.hpp"
+#include "bfar/detector/registry.hpp"
 
 namespace bfar::cli {
 namespace {

@@ -16,7 +16,7 @@
 #include "bfar/eval/evaluation.hpp"
 #include "bfar/eval/evaluation_json.hpp"
 #include "bfar/eval/plot.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 namespace bfar::cli {
 namespace {

@@ -12,7 +12,7 @@
 #include "bfar/apps/experiments_lists.hpp"
 #include "bfar/apps/experiments_plan.hpp"
 #include "bfar/apps/experiments_report.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 namespace bfar::cli {
 namespace {

@@ -34,7 +34,7 @@
 #include "bfar/apps/detector_options.hpp"
 #include "bfar/apps/experiments_lists.hpp"
 #include "bfar/apps/progress.hpp"
-#include "bfar/cpu/batch.hpp"
+#include "bfar/core/threads.hpp"
 #include "bfar/eval/grid_job.hpp"
 #include "bfar/eval/grid_mpi.hpp"
 #include "bfar/eval/grid_runner.hpp"
@@ -42,7 +42,7 @@
 #include "bfar/eval/grid_summary.hpp"
 #include "bfar/io/atomic_file.hpp"
 #include "bfar/io/sequence.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 #include "bfar/odometry/config.hpp"
 
 namespace bfar::cli {

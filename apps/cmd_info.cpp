@@ -11,7 +11,7 @@
 #include "bfar/apps/commands.hpp"
 #include "bfar/io/sequence.hpp"
 #include "bfar/io/sequence_report.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 namespace bfar::cli {
 namespace {

@@ -30,11 +30,11 @@
 #include "bfar/apps/odometry_benchmark.hpp"
 #include "bfar/apps/odometry_outputs.hpp"
 #include "bfar/apps/progress.hpp"
-#include "bfar/cpu/batch.hpp"
+#include "bfar/core/threads.hpp"
 #include "bfar/eval/evaluation_json.hpp"
 #include "bfar/eval/sequence_run.hpp"
 #include "bfar/io/sequence.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 #include "bfar/odometry/config.hpp"
 #include "bfar/sim/scenario.hpp"
 

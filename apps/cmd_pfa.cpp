@@ -7,8 +7,8 @@
 
 #include "bfar/apps/commands.hpp"
 #include "bfar/apps/detector_options.hpp"
-#include "bfar/kernels/error.hpp"
-#include "bfar/kernels/threshold_math.hpp"
+#include "bfar/core/error.hpp"
+#include "bfar/core/threshold_math.hpp"
 
 namespace bfar::cli {
 namespace {

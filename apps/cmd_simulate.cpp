@@ -10,8 +10,8 @@
 #include <string>
 
 #include "bfar/apps/commands.hpp"
-#include "bfar/cpu/batch.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/threads.hpp"
+#include "bfar/core/error.hpp"
 #include "bfar/sim/sequence_writer.hpp"
 #include "bfar/sim/simulator.hpp"
 

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "bfar/kernels/scan.hpp"
+#include "bfar/core/scan.hpp"
 
 namespace bfar::cli {
 

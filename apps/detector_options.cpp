@@ -4,8 +4,8 @@
 #include <iterator>
 #include <map>
 
-#include "bfar/kernels/error.hpp"
-#include "bfar/kernels/threshold_math.hpp"
+#include "bfar/core/error.hpp"
+#include "bfar/core/threshold_math.hpp"
 #include "bfar/odometry/config.hpp"
 
 namespace bfar::cli {

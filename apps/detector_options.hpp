@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "bfar/kernels/detector_config.hpp"
+#include "bfar/core/detector_config.hpp"
 
 namespace bfar::cli {
 

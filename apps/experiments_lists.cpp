@@ -3,7 +3,7 @@
 #include <charconv>
 #include <cmath>
 
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 namespace bfar::cli {
 

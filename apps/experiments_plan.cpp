@@ -11,10 +11,10 @@
 
 #include "bfar/apps/odometry_benchmark.hpp"
 #include "bfar/apps/progress.hpp"
-#include "bfar/cpu/batch.hpp"
+#include "bfar/core/threads.hpp"
 #include "bfar/eval/grid_store.hpp"
-#include "bfar/kernels/error.hpp"
-#include "bfar/kernels/threshold_math.hpp"
+#include "bfar/core/error.hpp"
+#include "bfar/core/threshold_math.hpp"
 #include "bfar/sim/scenario.hpp"
 
 namespace bfar::cli {

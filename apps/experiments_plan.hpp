@@ -38,7 +38,7 @@
 #include "bfar/eval/grid_runner.hpp"
 #include "bfar/eval/grid_scans.hpp"
 #include "bfar/io/sequence.hpp"
-#include "bfar/kernels/detector_config.hpp"
+#include "bfar/core/detector_config.hpp"
 #include "bfar/odometry/config.hpp"
 
 namespace bfar::cli {

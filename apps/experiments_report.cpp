@@ -12,7 +12,7 @@
 #include "bfar/eval/grid_summary.hpp"
 #include "bfar/eval/plot.hpp"
 #include "bfar/io/atomic_file.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 namespace bfar::cli {
 namespace {

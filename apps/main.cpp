@@ -3,7 +3,7 @@
 #include <iostream>
 
 #include "bfar/apps/commands.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"bfar: bounded false-alarm-rate detection for spinning radar scans"};

@@ -7,8 +7,8 @@
 
 #include "bfar/apps/progress.hpp"
 #include "bfar/eval/grid_spec.hpp"
-#include "bfar/kernels/error.hpp"
-#include "bfar/kernels/threshold_math.hpp"
+#include "bfar/core/error.hpp"
+#include "bfar/core/threshold_math.hpp"
 #include "bfar/sim/sequence_writer.hpp"
 #include "bfar/sim/simulator.hpp"
 

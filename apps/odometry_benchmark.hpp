@@ -26,7 +26,7 @@
 #include <vector>
 
 #include "bfar/io/dataset_preset.hpp"
-#include "bfar/kernels/detector_config.hpp"
+#include "bfar/core/detector_config.hpp"
 #include "bfar/odometry/config.hpp"
 #include "bfar/sim/scenario.hpp"
 

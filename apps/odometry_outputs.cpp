@@ -6,7 +6,7 @@
 #include "bfar/eval/plot.hpp"
 #include "bfar/eval/trajectory_io.hpp"
 #include "bfar/io/atomic_file.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 namespace bfar::cli {
 namespace {

@@ -37,8 +37,8 @@
 #include <span>
 #include <vector>
 
-#include "bfar/kernels/detections.hpp"
-#include "bfar/kernels/scan.hpp"
+#include "bfar/core/detections.hpp"
+#include "bfar/core/scan.hpp"
 #include "bfar/odometry/surface_points.hpp"
 
 namespace bfar::cli {

@@ -2,7 +2,9 @@
 find_package(benchmark REQUIRED)
 bfar_library(bench SOURCES
   bench_cases.cpp
-  DEPS bfar::cpu bfar::kernels benchmark::benchmark)
+  PUBLIC_HEADERS
+  bench_cases.hpp
+  DEPS bfar::detector benchmark::benchmark)
 add_executable(bfar_benchmarks benchmarks_main.cpp)
 target_link_libraries(bfar_benchmarks PRIVATE bfar::bench)
 bfar_target_defaults(bfar_benchmarks)

@@ -24,11 +24,11 @@
 #include <type_traits>
 #include <utility>
 
-#include "bfar/cpu/batch.hpp"
-#include "bfar/kernels/detector.hpp"
-#include "bfar/kernels/error.hpp"
-#include "bfar/kernels/registry.hpp"
-#include "bfar/kernels/window.hpp"
+#include "bfar/detector/batch_detector.hpp"
+#include "bfar/detector/detector.hpp"
+#include "bfar/core/error.hpp"
+#include "bfar/detector/registry.hpp"
+#include "bfar/core/window.hpp"
 
 namespace bfar::bench {
 namespace {

@@ -32,9 +32,9 @@
 #include <string_view>
 #include <vector>
 
-#include "bfar/kernels/detections.hpp"
-#include "bfar/kernels/detector_config.hpp"
-#include "bfar/kernels/scan.hpp"
+#include "bfar/core/detections.hpp"
+#include "bfar/core/detector_config.hpp"
+#include "bfar/core/scan.hpp"
 
 namespace bfar::bench {
 

@@ -13,21 +13,23 @@ function(bfar_target_defaults target)
   endif()
 endfunction()
 
-# bfar_library(<folder> SOURCES ... [DEPS ...]): the static library bfar_<folder>,
-# exported as bfar::<folder>, with the folder's headers installed as
-# include/bfar/<folder>/*.hpp.
+# bfar_library(<folder> SOURCES ... [PUBLIC_HEADERS ...] [DEPS ...] [PRIVATE_DEPS ...]):
+# the static library bfar_<folder>, exported as bfar::<folder>, built as C++20
+# for its consumers too, with only the listed PUBLIC_HEADERS installed as
+# include/bfar/<folder>/*.hpp (internal headers stay in the source tree).
 function(bfar_library folder)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_HEADERS;DEPS;PRIVATE_DEPS" ${ARGN})
   set(target bfar_${folder})
   add_library(${target} STATIC ${ARG_SOURCES})
   add_library(bfar::${folder} ALIAS ${target})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${folder} OUTPUT_NAME bfar_${folder})
+  target_compile_features(${target} PUBLIC cxx_std_20)
   target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${BFAR_INCLUDE_ROOT}>
                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   bfar_target_defaults(${target})
   install(TARGETS ${target} EXPORT bfarTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/
-          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/bfar/${folder}
-          FILES_MATCHING PATTERN "*.hpp")
+  if(ARG_PUBLIC_HEADERS)
+    install(FILES ${ARG_PUBLIC_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/bfar/${folder})
+  endif()
 endfunction()

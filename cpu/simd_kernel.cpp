@@ -1,7 +1,7 @@
 // The portable driver of the vectorized backends. It is compiled for the
 // baseline ISA; the per-ISA row primitives (row_ops.hpp) do the full-window
 // cells, and this file does everything else with the reference arithmetic
-// of kernels/reference_rows.hpp, so uint8 masks are bit-identical to the
+// of core/reference_rows.hpp, so uint8 masks are bit-identical to the
 // scalar oracle:
 //   * lookup tables (limit[x], q[x]) built by evaluating the reference
 //     threshold expression, which is monotone in the window statistic;
@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "bfar/cpu/row_ops.hpp"
-#include "bfar/cpu/simd_backends.hpp"
-#include "bfar/kernels/reference_rows.hpp"
+#include "bfar/cpu/cpu_backends.hpp"
+#include "bfar/core/reference_rows.hpp"
 
 namespace bfar::cpu {
 namespace {

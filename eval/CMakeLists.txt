@@ -84,6 +84,25 @@ bfar_library(eval SOURCES
   trajectory.cpp
   trajectory_io.cpp
   ${BFAR_PLOT_GENERATED}
+  PUBLIC_HEADERS
+  association.hpp
+  ate.hpp
+  evaluation.hpp
+  evaluation_json.hpp
+  grid_job.hpp
+  grid_mpi.hpp
+  grid_row.hpp
+  grid_runner.hpp
+  grid_scans.hpp
+  grid_spec.hpp
+  grid_store.hpp
+  grid_summary.hpp
+  kitti_drift.hpp
+  plot.hpp
+  rpe.hpp
+  sequence_run.hpp
+  trajectory.hpp
+  trajectory_io.hpp
   DEPS bfar::io bfar::odometry nlohmann_json::nlohmann_json
   PRIVATE_DEPS TBB::tbb)
 set_source_files_properties(plot_process.cpp PROPERTIES

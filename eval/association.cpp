@@ -4,7 +4,7 @@
 #include <cstdlib>
 #include <limits>
 
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 namespace bfar::eval {
 namespace {

@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <sstream>
 
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 namespace bfar::eval {
 namespace {

@@ -29,7 +29,7 @@
 
 #include "bfar/eval/evaluation.hpp"
 #include "bfar/io/sequence.hpp"
-#include "bfar/kernels/detector_config.hpp"
+#include "bfar/core/detector_config.hpp"
 #include "bfar/odometry/config.hpp"
 
 namespace bfar::eval {

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "bfar/eval/grid_fingerprint.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 #include "bfar/odometry/features.hpp"
 #include "bfar/odometry/odometry.hpp"
 

@@ -2,7 +2,7 @@
 
 #include <cstdlib>
 
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 #if BFAR_HAVE_MPI
 #include <mpi.h>

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <vector>
 
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 namespace bfar::eval {
 namespace {

@@ -9,7 +9,7 @@
 #include <exception>
 #include <mutex>
 
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 namespace bfar::eval {
 

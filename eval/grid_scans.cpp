@@ -7,7 +7,7 @@
 #include <string>
 
 #include "bfar/eval/run_recorder.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 #include "bfar/odometry/features.hpp"
 #include "bfar/odometry/odometry.hpp"
 

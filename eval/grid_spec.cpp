@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "bfar/kernels/error.hpp"
-#include "bfar/kernels/threshold_math.hpp"
+#include "bfar/core/error.hpp"
+#include "bfar/core/threshold_math.hpp"
 
 namespace bfar::eval {
 namespace {

@@ -10,7 +10,7 @@
 //   for (const auto& p : bfar::eval::grid_points(spec)) bfar::eval::detector_at(spec, p);
 //
 // a is always the scale on the *mean* of the training cells (the detector's
-// convention, kernels/detector_config.hpp). A Pfa_ub list is turned into a
+// convention, core/detector_config.hpp). A Pfa_ub list is turned into a
 // list of a in one of two ways (README "Threshold math and the paper's
 // convention"):
 //   exact  a = scale_for_pfa_ub(Z, full window, P): the a whose Pfa_ub, for
@@ -38,7 +38,7 @@
 #include <string_view>
 #include <vector>
 
-#include "bfar/kernels/detector_config.hpp"
+#include "bfar/core/detector_config.hpp"
 
 namespace bfar::eval {
 

@@ -4,7 +4,7 @@
 #include <string_view>
 
 #include "bfar/io/atomic_file.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 namespace bfar::eval {
 namespace {

@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "bfar/eval/plot.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 namespace bfar::eval {
 namespace {

@@ -4,7 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bfar/eval/plot_process.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 namespace bfar::eval {
 namespace {

@@ -14,7 +14,7 @@
 #include <system_error>
 
 #include "bfar/io/atomic_file.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 extern char** environ;  // POSIX: the process environment, copied for the child
 

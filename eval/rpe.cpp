@@ -6,7 +6,7 @@
 #include <string>
 
 #include "bfar/eval/trajectory.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 namespace bfar::eval {
 

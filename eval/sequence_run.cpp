@@ -11,7 +11,7 @@
 #include <memory>
 #include <string>
 
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 #include "bfar/odometry/features.hpp"
 
 namespace bfar::eval {

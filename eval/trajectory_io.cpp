@@ -9,7 +9,7 @@
 
 #include "bfar/eval/se2_conversions.hpp"
 #include "bfar/io/atomic_file.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 namespace bfar::eval {
 namespace {

@@ -16,5 +16,18 @@ bfar_library(io SOURCES
   scan_file.cpp
   sequence.cpp
   sequence_report.cpp
-  DEPS bfar::kernels
+  PUBLIC_HEADERS
+  any_scan.hpp
+  atomic_file.hpp
+  dataset_layout.hpp
+  dataset_preset.hpp
+  npy.hpp
+  oxford_png.hpp
+  png_encode.hpp
+  pose2.hpp
+  read_ahead.hpp
+  scan_file.hpp
+  sequence.hpp
+  sequence_report.hpp
+  DEPS bfar::core
   PRIVATE_DEPS PNG::PNG Threads::Threads)

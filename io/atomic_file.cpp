@@ -10,7 +10,7 @@
 #include <string>
 #include <system_error>
 
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 namespace bfar::io {
 namespace {

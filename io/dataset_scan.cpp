@@ -8,7 +8,7 @@
 
 #include "bfar/io/oxford_png.hpp"
 #include "bfar/io/png_gray.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 namespace bfar::io {
 namespace {

@@ -32,7 +32,7 @@
 #include <vector>
 
 #include "bfar/io/dataset_preset.hpp"
-#include "bfar/kernels/scan.hpp"
+#include "bfar/core/scan.hpp"
 
 namespace bfar::io {
 

@@ -9,7 +9,7 @@
 #include "bfar/io/atomic_file.hpp"
 #include "bfar/io/dataset_preset.hpp"
 #include "bfar/io/rigid3.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 namespace bfar::io {
 namespace {

@@ -13,7 +13,7 @@
 #include <utility>
 
 #include "bfar/io/atomic_file.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 namespace bfar::io {
 namespace {

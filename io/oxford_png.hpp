@@ -23,7 +23,7 @@
 #include <filesystem>
 #include <optional>
 
-#include "bfar/kernels/scan.hpp"
+#include "bfar/core/scan.hpp"
 
 namespace bfar::io {
 

@@ -10,7 +10,7 @@
 
 #include "bfar/io/atomic_file.hpp"
 #include "bfar/io/png_encode.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 namespace bfar::io {
 namespace {

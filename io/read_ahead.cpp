@@ -2,7 +2,7 @@
 
 #include <utility>
 
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 namespace bfar::io {
 

@@ -13,7 +13,7 @@
 #include <string_view>
 #include <variant>
 
-#include "bfar/kernels/scan.hpp"
+#include "bfar/core/scan.hpp"
 
 namespace bfar::io {
 

@@ -50,7 +50,7 @@
 #include "bfar/io/dataset_layout.hpp"
 #include "bfar/io/dataset_preset.hpp"
 #include "bfar/io/pose2.hpp"
-#include "bfar/kernels/scan.hpp"
+#include "bfar/core/scan.hpp"
 
 namespace bfar::io {
 

@@ -15,4 +15,13 @@ bfar_library(odometry SOURCES
   se2.cpp
   spatial_hash.cpp
   surface_points.cpp
-  DEPS bfar::kernels bfar::io Eigen3::Eigen Ceres::ceres)
+  PUBLIC_HEADERS
+  config.hpp
+  features.hpp
+  keyframes.hpp
+  odometry.hpp
+  registration.hpp
+  se2.hpp
+  spatial_hash.hpp
+  surface_points.hpp
+  DEPS bfar::detector bfar::io Eigen3::Eigen Ceres::ceres)

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 namespace bfar::odometry {
 

@@ -3,7 +3,7 @@
 //
 // Pipeline (Adolfsson et al., "CFEAR Radarodometry", IROS 2021, and "Lidar-
 // level localization with radar? The CFEAR approach ...", T-RO 39(2) 2023):
-//   detect (any detector of kernels/) -> Cartesian points -> motion
+//   detect (any detector of detector/) -> Cartesian points -> motion
 //   compensation -> oriented surface points (grid r/f, radius r) ->
 //   registration against the last s keyframes -> keyframe update ->
 //   constant-velocity prediction.
@@ -51,7 +51,7 @@
 #include <string>
 #include <string_view>
 
-#include "bfar/kernels/detector_config.hpp"
+#include "bfar/core/detector_config.hpp"
 
 namespace bfar::odometry {
 
@@ -89,7 +89,7 @@ DetectorConfig kstrongest_detector(int k, double z_min);
 
 struct OdometryConfig {
   // --- detection -------------------------------------------------------
-  /// Any detector of kernels/ (BFAR, CA-CFAR, k-strongest, fixed). Its range
+  /// Any detector of detector/ (BFAR, CA-CFAR, k-strongest, fixed). Its range
   /// gate is intersected with [min_range_m, max_range_m] (detector_config()).
   DetectorConfig detector = kstrongest_detector(40, 60.0);
   /// Backend name for the detector ("scalar", "avx2", ...); empty means the

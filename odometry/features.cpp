@@ -6,8 +6,8 @@
 #include <utility>
 #include <string>
 
-#include "bfar/kernels/error.hpp"
-#include "bfar/kernels/registry.hpp"
+#include "bfar/core/error.hpp"
+#include "bfar/detector/registry.hpp"
 
 namespace bfar::odometry {
 

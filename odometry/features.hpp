@@ -55,9 +55,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "bfar/kernels/detections.hpp"
-#include "bfar/kernels/detector.hpp"
-#include "bfar/kernels/scan.hpp"
+#include "bfar/core/detections.hpp"
+#include "bfar/detector/detector.hpp"
+#include "bfar/core/scan.hpp"
 #include "bfar/odometry/config.hpp"
 
 namespace bfar::odometry {

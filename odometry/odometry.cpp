@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 #include "bfar/odometry/motion_compensation.hpp"
 
 namespace bfar::odometry {

@@ -1,5 +1,5 @@
-# The OpenCL backend, folded into bfar::kernels (like the SIMD objects) so
-# that the registry can list it. The .cl sources are embedded at build time:
+# The OpenCL backend, folded into bfar::detector (like the CPU backends) so
+# that the registry can list it; no header here is installed. The .cl sources are embedded at build time:
 # embed_sources.cmake turns them into one C++ raw string, regenerated when a
 # .cl file changes.
 set(BFAR_CL_SOURCES
@@ -27,9 +27,7 @@ target_include_directories(bfar_opencl_objects PRIVATE ${BFAR_INCLUDE_ROOT})
 target_include_directories(bfar_opencl_objects SYSTEM PRIVATE ${OpenCL_INCLUDE_DIRS})
 target_compile_definitions(bfar_opencl_objects PRIVATE CL_TARGET_OPENCL_VERSION=120)
 bfar_target_defaults(bfar_opencl_objects)
-target_sources(bfar_kernels PRIVATE $<TARGET_OBJECTS:bfar_opencl_objects>)
-target_link_libraries(bfar_kernels PUBLIC OpenCL::OpenCL)
+target_sources(bfar_detector PRIVATE $<TARGET_OBJECTS:bfar_opencl_objects>)
+target_link_libraries(bfar_detector PUBLIC OpenCL::OpenCL)
 # Public: apps and tests show and check the OpenCL parts only when built.
-target_compile_definitions(bfar_kernels PUBLIC BFAR_HAVE_OPENCL=1)
-install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/bfar/opencl
-        FILES_MATCHING PATTERN "*.hpp")
+target_compile_definitions(bfar_detector PUBLIC BFAR_HAVE_OPENCL=1)

@@ -10,7 +10,7 @@
 
 #include <string>
 
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 namespace bfar::opencl {
 

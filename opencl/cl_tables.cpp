@@ -2,8 +2,8 @@
 
 #include <algorithm>
 
-#include "bfar/kernels/reference_rows.hpp"
-#include "bfar/kernels/threshold_math.hpp"
+#include "bfar/core/reference_rows.hpp"
+#include "bfar/core/threshold_math.hpp"
 
 namespace bfar::opencl {
 

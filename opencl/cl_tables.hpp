@@ -1,13 +1,13 @@
 // The host-built lookup tables that make every uint8 test on the device an
 // integer comparison (see kernels/detect_u8.cl), and the per-window-size OS
 // ranks and TM trims. Built with the reference arithmetic of
-// kernels/reference_rows.hpp, so the device reproduces the oracle exactly.
+// core/reference_rows.hpp, so the device reproduces the oracle exactly.
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
-#include "bfar/kernels/detector_config.hpp"
+#include "bfar/core/detector_config.hpp"
 
 namespace bfar::opencl {
 

@@ -8,9 +8,9 @@
 #include <chrono>
 #include <cstring>
 
-#include "bfar/kernels/domain.hpp"
-#include "bfar/kernels/reference_rows.hpp"
-#include "bfar/kernels/registry.hpp"
+#include "bfar/core/domain.hpp"
+#include "bfar/core/reference_rows.hpp"
+#include "bfar/detector/registry.hpp"
 #include "bfar/opencl/cl_buffer.hpp"
 #include "bfar/opencl/cl_runtime.hpp"
 #include "bfar/opencl/cl_tables.hpp"
@@ -484,6 +484,7 @@ class ClBackend final : public Backend {
     return "OpenCL on " + rt.device.name + " (" + rt.device.type + ", " + rt.device.platform +
            (rt.fp64 ? ")" : "; no fp64: float32 on the host)");
   }
+  bool batches_on_device() const noexcept override { return true; }
   bool supported() const noexcept override {
     static const bool ok = runtime_available();
     return ok;

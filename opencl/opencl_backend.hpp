@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-#include "bfar/kernels/backend.hpp"
+#include "bfar/core/backend.hpp"
 
 namespace bfar::opencl {
 

@@ -17,5 +17,16 @@ bfar_library(sim SOURCES
   trajectory.cpp
   world.cpp
   world_parts.cpp
-  DEPS bfar::kernels bfar::io
-  PRIVATE_DEPS bfar::cpu TBB::tbb)
+  PUBLIC_HEADERS
+  radar_model.hpp
+  random.hpp
+  route.hpp
+  scan_renderer.hpp
+  scenario.hpp
+  scene.hpp
+  sequence_writer.hpp
+  simulator.hpp
+  trajectory.hpp
+  world.hpp
+  DEPS bfar::core bfar::io
+  PRIVATE_DEPS TBB::tbb)

@@ -5,7 +5,7 @@
 #include <numbers>
 #include <string>
 
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 #include "bfar/sim/random.hpp"
 
 namespace bfar::sim {

@@ -9,7 +9,7 @@
 //
 // Radar equation (levels in dB of received power; the stored value is
 // v = clamp(round(20 log10 P), 0, 255), so one count is 0.5 dB and
-// kernels/domain.hpp's power domain 10^(v/20) is P):
+// core/domain.hpp's power domain 10^(v/20) is P):
 //   scatterer of RCS sigma (m^2) at range r, azimuth offset delta:
 //     P = 10^(point_ref_db/10) * sigma * g(delta) * (r / 10 m)^-range_exponent
 //   g = the two-way antenna pattern: a Gaussian main lobe of one-way -3 dB

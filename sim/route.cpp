@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 namespace bfar::sim {
 

@@ -5,7 +5,7 @@
 #include <limits>
 #include <numbers>
 
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 #include "bfar/sim/random.hpp"
 #include "bfar/sim/texture.hpp"
 

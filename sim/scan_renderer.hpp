@@ -40,7 +40,7 @@
 #include <utility>
 #include <vector>
 
-#include "bfar/kernels/scan.hpp"
+#include "bfar/core/scan.hpp"
 #include "bfar/sim/radar_model.hpp"
 #include "bfar/sim/random.hpp"
 #include "bfar/sim/trajectory.hpp"

@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 namespace bfar::sim {
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 #include "bfar/sim/random.hpp"
 
 namespace bfar::sim {

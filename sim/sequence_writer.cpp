@@ -12,10 +12,10 @@
 #include <string>
 #include <system_error>
 
-#include "bfar/cpu/batch.hpp"
+#include "bfar/core/threads.hpp"
 #include "bfar/io/atomic_file.hpp"
 #include "bfar/io/oxford_png.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 namespace bfar::sim {
 namespace {

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <string>
 
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 #include "bfar/sim/random.hpp"
 
 namespace bfar::sim {

@@ -43,7 +43,7 @@
 #include <optional>
 
 #include "bfar/io/pose2.hpp"
-#include "bfar/kernels/scan.hpp"
+#include "bfar/core/scan.hpp"
 #include "bfar/sim/radar_model.hpp"
 #include "bfar/sim/scan_renderer.hpp"
 #include "bfar/sim/scenario.hpp"

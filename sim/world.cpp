@@ -5,7 +5,7 @@
 #include <limits>
 #include <string>
 
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 namespace bfar::sim {
 namespace {

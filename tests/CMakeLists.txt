@@ -12,17 +12,18 @@ function(bfar_test name)
                        PROPERTIES ENVIRONMENT "BFAR_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
 endfunction()
 
-bfar_test(kernels_tests
-  SOURCES kernels/config_test.cpp kernels/window_test.cpp kernels/estimator_test.cpp
-          kernels/kstrongest_test.cpp kernels/registry_test.cpp kernels/backend_parity_test.cpp
-          kernels/domain_test.cpp
-  DEPS bfar::kernels)
+bfar_test(core_tests
+  SOURCES core/config_test.cpp core/window_test.cpp core/domain_test.cpp
+  DEPS bfar::core)
 bfar_test(threshold_math_tests
-  SOURCES kernels/threshold_math_test.cpp kernels/monte_carlo_test.cpp
-  DEPS bfar::kernels)
-bfar_test(cpu_tests SOURCES cpu/batch_test.cpp DEPS bfar::cpu)
+  SOURCES core/threshold_math_test.cpp core/monte_carlo_test.cpp
+  DEPS bfar::detector)
+bfar_test(detector_tests
+  SOURCES detector/estimator_test.cpp detector/kstrongest_test.cpp detector/registry_test.cpp
+          detector/backend_parity_test.cpp detector/batch_test.cpp
+  DEPS bfar::detector)
 if(BFAR_HAVE_OPENCL)
-  bfar_test(opencl_tests SOURCES opencl/opencl_test.cpp DEPS bfar::kernels)
+  bfar_test(opencl_tests SOURCES opencl/opencl_test.cpp DEPS bfar::detector)
 endif()
 # Always registered: with BFAR_REQUIRE_OPENCL=1 (scripts/test) a build without
 # the OpenCL backend fails here instead of passing CI silently.
@@ -37,7 +38,8 @@ include(eval/tests.cmake)
 if(BFAR_BUILD_APPS)
   # The command-line contract, run against the built binary.
   find_package(nlohmann_json 3.10 REQUIRED)
-  bfar_test(cli_tests SOURCES apps/cli_test.cpp DEPS bfar::io nlohmann_json::nlohmann_json)
+  # bfar::detector carries BFAR_HAVE_OPENCL, which picks the OpenCL CLI checks.
+  bfar_test(cli_tests SOURCES apps/cli_test.cpp DEPS bfar::detector bfar::io nlohmann_json::nlohmann_json)
   target_compile_definitions(cli_tests PRIVATE BFAR_EXE="$<TARGET_FILE:bfar>")
   add_dependencies(cli_tests bfar)
   bfar_test(cli_odometry_tests SOURCES apps/cli_odometry_test.cpp DEPS nlohmann_json::nlohmann_json)

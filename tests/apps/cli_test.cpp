@@ -16,7 +16,7 @@
 #include "cli_runner.hpp"
 #include "bfar/io/npy.hpp"
 #include "bfar/io/oxford_png.hpp"
-#include "bfar/kernels/scan.hpp"
+#include "bfar/core/scan.hpp"
 
 namespace fs = std::filesystem;
 

@@ -13,7 +13,7 @@
 #include "bfar/eval/grid_store.hpp"
 #include "bfar/eval/grid_summary.hpp"
 #include "bfar/eval/sequence_run.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 #include "grid_test_support.hpp"
 
 namespace bfar::eval {

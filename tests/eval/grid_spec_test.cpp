@@ -10,7 +10,7 @@
 #include "bfar/eval/grid_row.hpp"
 #include "bfar/eval/grid_spec.hpp"
 #include "bfar/eval/grid_store.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 #include "grid_test_support.hpp"
 
 namespace bfar::eval {

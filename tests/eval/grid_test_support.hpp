@@ -21,7 +21,7 @@
 #include "bfar/eval/grid_job.hpp"
 #include "bfar/eval/grid_spec.hpp"
 #include "bfar/io/sequence.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 #include "bfar/odometry/config.hpp"
 #include "bfar/sim/sequence_writer.hpp"
 #include "bfar/sim/simulator.hpp"

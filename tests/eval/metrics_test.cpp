@@ -12,7 +12,7 @@
 #include "bfar/eval/ate.hpp"
 #include "bfar/eval/kitti_drift.hpp"
 #include "bfar/eval/rpe.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 #include "eval_test_support.hpp"
 
 namespace bfar::eval {

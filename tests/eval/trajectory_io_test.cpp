@@ -11,7 +11,7 @@
 
 #include "../io/io_test_support.hpp"
 #include "bfar/eval/se2_conversions.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 #include "eval_test_support.hpp"
 
 namespace bfar::eval {

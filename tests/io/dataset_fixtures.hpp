@@ -19,7 +19,7 @@
 #include "bfar/io/oxford_png.hpp"
 #include "bfar/io/png_gray.hpp"
 #include "bfar/io/pose2.hpp"
-#include "bfar/kernels/scan.hpp"
+#include "bfar/core/scan.hpp"
 
 namespace bfar::io::test {
 

@@ -8,7 +8,7 @@
 #include "bfar/io/dataset_layout.hpp"
 #include "bfar/io/dataset_preset.hpp"
 #include "bfar/io/rigid3.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 namespace bfar::io {
 namespace {

@@ -15,7 +15,7 @@
 #include <system_error>
 #include <vector>
 
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 
 namespace bfar::io::test {
 

@@ -20,7 +20,7 @@
 #include <variant>
 #include <vector>
 
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 #include "io_test_support.hpp"
 
 namespace bfar::io {

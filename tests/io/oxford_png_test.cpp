@@ -21,7 +21,7 @@
 #include <string_view>
 #include <vector>
 
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 #include "io_test_support.hpp"
 
 namespace bfar::io {

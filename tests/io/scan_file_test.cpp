@@ -20,7 +20,7 @@
 #include "bfar/io/atomic_file.hpp"
 #include "bfar/io/npy.hpp"
 #include "bfar/io/oxford_png.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 #include "io_test_support.hpp"
 
 namespace bfar::io {

@@ -6,7 +6,7 @@
 #include <limits>
 #include <string>
 
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 #include "bfar/odometry/config.hpp"
 
 namespace bfar::odometry {

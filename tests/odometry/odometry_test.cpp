@@ -18,7 +18,7 @@
 #include <thread>
 #include <vector>
 
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 #include "bfar/odometry/odometry.hpp"
 #include "synthetic_radar.hpp"
 

@@ -25,7 +25,7 @@
 #include <vector>
 
 #include "bfar/io/pose2.hpp"
-#include "bfar/kernels/scan.hpp"
+#include "bfar/core/scan.hpp"
 
 namespace bfar::odometry::test {
 

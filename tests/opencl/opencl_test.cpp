@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "../kernels/test_scans.hpp"
-#include "bfar/kernels/detector.hpp"
-#include "bfar/kernels/domain.hpp"
-#include "bfar/kernels/error.hpp"
-#include "bfar/kernels/registry.hpp"
+#include "../detector/test_scans.hpp"
+#include "bfar/detector/detector.hpp"
+#include "bfar/core/domain.hpp"
+#include "bfar/core/error.hpp"
+#include "bfar/detector/registry.hpp"
 #include "bfar/opencl/cl_devices.hpp"
 #include "bfar/opencl/opencl_backend.hpp"
 

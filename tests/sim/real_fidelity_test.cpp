@@ -14,8 +14,8 @@
 
 #include "bfar/eval/grid_spec.hpp"
 #include "bfar/io/oxford_png.hpp"
-#include "bfar/kernels/detector.hpp"
-#include "bfar/kernels/threshold_math.hpp"
+#include "bfar/detector/detector.hpp"
+#include "bfar/core/threshold_math.hpp"
 #include "bfar/odometry/config.hpp"
 #include "bfar/sim/simulator.hpp"
 #include "../real_data.hpp"

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 #include "bfar/sim/trajectory.hpp"
 
 namespace bfar::sim {

@@ -10,7 +10,7 @@
 
 #include "bfar/io/atomic_file.hpp"
 #include "bfar/io/oxford_png.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 #include "sim_test_support.hpp"
 
 namespace bfar::sim {

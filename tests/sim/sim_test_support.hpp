@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "../io/io_test_support.hpp"
-#include "bfar/kernels/scan.hpp"
+#include "bfar/core/scan.hpp"
 #include "bfar/sim/simulator.hpp"
 
 namespace bfar::sim::test {

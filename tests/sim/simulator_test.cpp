@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "bfar/io/oxford_png.hpp"
-#include "bfar/kernels/error.hpp"
+#include "bfar/core/error.hpp"
 #include "bfar/sim/random.hpp"
 #include "bfar/sim/sequence_writer.hpp"
 #include "sim_test_support.hpp"

@@ -1,0 +1,24 @@
+# bfar::core: what every other layer stands on: errors, scan views, the
+# detector configuration and its exact threshold math, detections, the Kernel
+# and Backend interfaces the backends implement, and the thread-count rule.
+# reference_rows.hpp (the scalar oracle's row arithmetic, shared by every
+# backend) is internal and not installed.
+find_package(TBB REQUIRED)
+bfar_library(core SOURCES
+  detections.cpp
+  detector_config.cpp
+  domain.cpp
+  scan.cpp
+  threads.cpp
+  threshold_math.cpp
+  PUBLIC_HEADERS
+  backend.hpp
+  detections.hpp
+  detector_config.hpp
+  domain.hpp
+  error.hpp
+  scan.hpp
+  threads.hpp
+  threshold_math.hpp
+  window.hpp
+  PRIVATE_DEPS TBB::tbb)

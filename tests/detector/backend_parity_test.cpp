@@ -1,0 +1,188 @@
+// Every compiled, supported backend against the scalar oracle (Highway-style:
+// each backend is a test parameter), and the oracle against a naive
+// per-cell implementation. uint8 masks must be bit-identical.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <string>
+
+#include "bfar/detector/detector.hpp"
+#include "bfar/core/domain.hpp"
+#include "bfar/detector/registry.hpp"
+#include "naive_reference.hpp"
+#include "test_scans.hpp"
+
+namespace bfar {
+namespace {
+
+DetectorConfig random_config(std::mt19937_64& rng) {
+  const auto pick = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  const auto real = [&](double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
+  DetectorConfig c;
+  c.detector = static_cast<DetectorKind>(pick(0, 3));
+  c.estimator = static_cast<EstimatorKind>(pick(0, 4));
+  c.domain = static_cast<Domain>(pick(0, 2));
+  c.train = pick(0, 3) == 0 ? 1 : pick(1, 25);
+  c.guard = pick(0, 4);
+  c.min_train_cells = pick(1, 2 * c.train);
+  c.rank = pick(1, 2 * c.train);
+  c.trim_lo = pick(0, c.train - 1);
+  c.trim_hi = pick(0, 2 * c.train - 1 - c.trim_lo);
+  c.scale = pick(0, 5) == 0 ? 0.0 : real(0.3, 3.0);
+  const double unit = c.domain == Domain::raw ? 30.0 : c.domain == Domain::amplitude ? 5.0 : 50.0;
+  c.offset = c.detector == DetectorKind::cfar ? 0.0 : real(0.0, unit);
+  c.k = pick(1, 20);
+  c.z_min = real(0.0, unit);
+  if (pick(0, 3) == 0) {
+    c.min_range_m = real(0.0, 5.0);
+    c.max_range_m = c.min_range_m + real(0.5, 50.0);
+  }
+  return c;
+}
+
+ScanU8 random_scan(std::mt19937_64& rng, std::uint64_t seed) {
+  const auto pick = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  const std::size_t azimuths = static_cast<std::size_t>(pick(1, 6));
+  const std::size_t bins = static_cast<std::size_t>(pick(0, 4) == 0 ? pick(1, 8) : pick(9, 700));
+  switch (pick(0, 4)) {
+    case 0: return test::navtech_like(azimuths, bins, seed);
+    case 1: {  // constant: every value is exactly at a CA threshold with a = 1, b = 0
+      ScanU8 s = ScanU8::zeros(azimuths, bins);
+      std::fill(s.data.begin(), s.data.end(), static_cast<std::uint8_t>(pick(0, 1) * 255));
+      return s;
+    }
+    case 2: return test::random_u8(azimuths, bins, seed, 0, 3);  // many ties
+    default: return test::random_u8(azimuths, bins, seed);
+  }
+}
+
+TEST(ScalarOracle, AgreesWithTheNaiveImplementation) {
+  std::mt19937_64 rng(2024);
+  for (int trial = 0; trial < 300; ++trial) {
+    DetectorConfig c = random_config(rng);
+    if (c.detector == DetectorKind::kstrongest) c.detector = DetectorKind::bfar;
+    const ScanU8 scan = random_scan(rng, static_cast<std::uint64_t>(trial));
+    Detector detector(c, scalar_backend(), OutputRequest{true, false, false});
+    Detections out;
+    detector.detect(scan.view(), out);
+    ASSERT_EQ(out.mask, test::naive_mask(scan.view(), c))
+        << "trial " << trial << ": " << describe(c) << " on " << scan.azimuths << "x" << scan.bins;
+  }
+}
+
+class BackendParity : public ::testing::TestWithParam<std::string> {};
+
+// Backends may take another path when maps are requested: test both.
+void expect_uint8_parity(const std::string& backend_name, const OutputRequest& request,
+                         std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  for (int trial = 0; trial < 400; ++trial) {
+    const DetectorConfig c = random_config(rng);
+    ScanU8 scan = random_scan(rng, static_cast<std::uint64_t>(trial) + seed);
+    if (scan.azimuths > 1 && trial % 7 == 0) scan.valid[0] = 0;
+    const OutputRequest all{true, true, true};
+    Detector oracle(c, scalar_backend(), all);
+    Detector backend(c, backend_name, request);
+    Detections expected, actual;
+    oracle.detect(scan.view(), expected);
+    backend.detect(scan.view(), actual);
+    const std::string where = "trial " + std::to_string(trial) + ": " + describe(c);
+    if (request.mask) {
+      ASSERT_EQ(actual.mask, expected.mask) << where;
+    }
+    ASSERT_EQ(actual.points, expected.points) << where;
+    // Maps compare as bit patterns (NaN where untested).
+    if (request.threshold) {
+      ASSERT_EQ(0, std::memcmp(actual.threshold.data(), expected.threshold.data(),
+                               expected.threshold.size() * sizeof(float)))
+          << where;
+    }
+    if (request.noise) {
+      ASSERT_EQ(0, std::memcmp(actual.noise.data(), expected.noise.data(),
+                               expected.noise.size() * sizeof(float)))
+          << where;
+    }
+  }
+}
+
+TEST_P(BackendParity, Uint8MasksAreBitIdenticalToTheOracle) {
+  expect_uint8_parity(GetParam(), OutputRequest{true, false, false}, 77);
+}
+
+TEST_P(BackendParity, Uint8PointsAreIdenticalWithoutAMask) {
+  expect_uint8_parity(GetParam(), OutputRequest{false, false, false}, 78);
+}
+
+TEST_P(BackendParity, Uint8MapsAreBitIdenticalToTheOracle) {
+  expect_uint8_parity(GetParam(), OutputRequest{true, true, true}, 79);
+}
+
+TEST_P(BackendParity, FullSizeScansForEveryEstimator) {
+  // Oxford-size scans through the vector paths, every estimator and domain.
+  const ScanU8 scan = test::navtech_like(40, 3768, 5);
+  for (auto estimator : {EstimatorKind::ca, EstimatorKind::go, EstimatorKind::so,
+                         EstimatorKind::os, EstimatorKind::tm})
+    for (auto domain : {Domain::raw, Domain::amplitude, Domain::power}) {
+      DetectorConfig c;
+      c.estimator = estimator;
+      c.domain = domain;
+      c.trim_hi = 4;
+      c.scale = domain == Domain::raw ? 1.2 : 3.0;
+      c.offset = domain == Domain::raw ? 8.0 : 2.0;
+      Detector oracle(c, scalar_backend(), OutputRequest{true, false, false});
+      Detector backend(c, GetParam(), OutputRequest{true, false, false});
+      Detections expected, actual;
+      oracle.detect(scan.view(), expected);
+      backend.detect(scan.view(), actual);
+      ASSERT_GT(expected.count(), 0u) << describe(c);
+      ASSERT_EQ(actual.mask, expected.mask) << describe(c);
+    }
+}
+
+// float32: a cell may differ from the oracle only if its value lies within
+// a relative 1e-9 of the oracle's threshold (the vector path sums in the same
+// order, so today there are none); differences are counted.
+TEST_P(BackendParity, Float32DiffersOnlyAtTheThreshold) {
+  std::mt19937_64 rng(99);
+  std::size_t cells = 0, differing = 0;
+  for (int trial = 0; trial < 250; ++trial) {
+    const DetectorConfig c = random_config(rng);
+    const ScanU8 base = random_scan(rng, static_cast<std::uint64_t>(trial) + 5000);
+    ScanF32 scan = ScanF32::zeros(base.azimuths, base.bins);
+    std::uniform_real_distribution<float> jitter(-0.5f, 0.5f);
+    for (std::size_t i = 0; i < base.data.size(); ++i)
+      scan.data[i] = static_cast<float>(base.data[i]) + (trial % 2 ? jitter(rng) : 0.0f);
+    Detector oracle(c, scalar_backend(), OutputRequest{true, true, false});
+    Detector backend(c, GetParam(), OutputRequest{true, false, false});
+    Detections expected, actual;
+    oracle.detect(scan.view(), expected);
+    backend.detect(scan.view(), actual);
+    for (std::size_t i = 0; i < expected.mask.size(); ++i) {
+      ++cells;
+      if (actual.mask[i] == expected.mask[i]) continue;
+      ++differing;
+      const double v = to_domain(scan.data[i], c.domain);
+      const double t = expected.threshold[i];
+      ASSERT_LE(std::abs(v - t), 1e-9 * std::max(std::abs(t), 1e-30))
+          << "trial " << trial << ": " << describe(c) << " cell " << i;
+    }
+  }
+  EXPECT_LE(differing, cells / 1000000 + 1) << differing << " of " << cells << " cells differ";
+}
+
+std::vector<std::string> supported_backend_names() {
+  std::vector<std::string> names;
+  for (const Backend* b : compiled_backends())
+    if (b->supported()) names.emplace_back(b->name());
+  return names;
+}
+
+INSTANTIATE_TEST_SUITE_P(Compiled, BackendParity, ::testing::ValuesIn(supported_backend_names()),
+                         [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
+
+}  // namespace
+}  // namespace bfar
