@@ -4,6 +4,8 @@ project(bfar VERSION 0.1.0 DESCRIPTION "Bounded false-alarm-rate radar detection
 
 option(BFAR_BUILD_TESTS "Build the GoogleTest suites" ${PROJECT_IS_TOP_LEVEL})
 option(BFAR_BUILD_APPS "Build the bfar command line" ${PROJECT_IS_TOP_LEVEL})
+option(BFAR_BUILD_BENCH "Build the Google Benchmark suites (bfar_benchmarks, bfar_odometry_benchmarks)"
+       ${PROJECT_IS_TOP_LEVEL})
 option(BFAR_WERROR "Treat compiler warnings as errors (CI)" OFF)
 set(BFAR_WITH_OPENCL AUTO CACHE STRING "Build the OpenCL backend: AUTO (when OpenCL is found), ON, OFF")
 set_property(CACHE BFAR_WITH_OPENCL PROPERTY STRINGS AUTO ON OFF)
@@ -18,11 +20,11 @@ include(cmake/bfar_helpers.cmake)
 
 # Headers live beside their sources and are included as "bfar/<folder>/x.hpp":
 # the build tree gets include/bfar/<folder> links to the source folders.
-set(BFAR_INCLUDE_ROOT ${CMAKE_BINARY_DIR}/include)
+set(BFAR_INCLUDE_ROOT ${PROJECT_BINARY_DIR}/include)
 file(MAKE_DIRECTORY ${BFAR_INCLUDE_ROOT}/bfar)
 foreach(folder core detector cpu opencl io sim odometry eval bench apps)
   if(NOT EXISTS ${BFAR_INCLUDE_ROOT}/bfar/${folder})
-    file(CREATE_LINK ${CMAKE_SOURCE_DIR}/${folder} ${BFAR_INCLUDE_ROOT}/bfar/${folder} SYMBOLIC)
+    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${folder} ${BFAR_INCLUDE_ROOT}/bfar/${folder} SYMBOLIC)
   endif()
 endforeach()
 
@@ -47,7 +49,10 @@ add_subdirectory(io)
 add_subdirectory(sim)
 add_subdirectory(odometry)
 add_subdirectory(eval)
-add_subdirectory(bench)
+# The benchmark cases are a library of the CLI (`bfar bench`) and of the suites.
+if(BFAR_BUILD_BENCH OR BFAR_BUILD_APPS)
+  add_subdirectory(bench)
+endif()
 if(BFAR_BUILD_APPS)
   add_subdirectory(apps)
 endif()
@@ -59,9 +64,9 @@ endif()
 # find_package(bfar) after install.
 include(CMakePackageConfigHelpers)
 install(EXPORT bfarTargets NAMESPACE bfar:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bfar)
-configure_package_config_file(cmake/bfarConfig.cmake.in ${CMAKE_BINARY_DIR}/bfarConfig.cmake
+configure_package_config_file(cmake/bfarConfig.cmake.in ${PROJECT_BINARY_DIR}/bfarConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bfar)
-write_basic_package_version_file(${CMAKE_BINARY_DIR}/bfarConfigVersion.cmake
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/bfarConfigVersion.cmake
                                  COMPATIBILITY SameMinorVersion)
-install(FILES ${CMAKE_BINARY_DIR}/bfarConfig.cmake ${CMAKE_BINARY_DIR}/bfarConfigVersion.cmake
+install(FILES ${PROJECT_BINARY_DIR}/bfarConfig.cmake ${PROJECT_BINARY_DIR}/bfarConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bfar)

@@ -13,12 +13,15 @@ function(bfar_target_defaults target)
   endif()
 endfunction()
 
-# bfar_library(<folder> SOURCES ... [PUBLIC_HEADERS ...] [DEPS ...] [PRIVATE_DEPS ...]):
+# bfar_library(<folder> [INTERNAL] SOURCES ... [PUBLIC_HEADERS ...] [DEPS ...]
+#              [PRIVATE_DEPS ...]):
 # the static library bfar_<folder>, exported as bfar::<folder>, built as C++20
 # for its consumers too, with only the listed PUBLIC_HEADERS installed as
 # include/bfar/<folder>/*.hpp (internal headers stay in the source tree).
+# INTERNAL: a library of the project's own programs (the CLI's benchmark
+# cases), neither installed nor exported.
 function(bfar_library folder)
-  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_HEADERS;DEPS;PRIVATE_DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "INTERNAL" "" "SOURCES;PUBLIC_HEADERS;DEPS;PRIVATE_DEPS" ${ARGN})
   set(target bfar_${folder})
   add_library(${target} STATIC ${ARG_SOURCES})
   add_library(bfar::${folder} ALIAS ${target})
@@ -28,6 +31,9 @@ function(bfar_library folder)
                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   bfar_target_defaults(${target})
+  if(ARG_INTERNAL)
+    return()
+  endif()
   install(TARGETS ${target} EXPORT bfarTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
   if(ARG_PUBLIC_HEADERS)
     install(FILES ${ARG_PUBLIC_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/bfar/${folder})

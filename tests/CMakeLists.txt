@@ -52,3 +52,16 @@ if(BFAR_BUILD_APPS)
                                                     BFAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(cli_show_tests bfar)
 endif()
+
+# A consumer project through find_package(bfar) (after an install of this
+# build) and through add_subdirectory (bfar's sources, only what it links):
+# the package config finds every dependency and the targets carry C++20.
+foreach(mode find_package add_subdirectory)
+  add_test(NAME consumer_${mode}
+           COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                   -DBFAR_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DBFAR_BINARY_DIR=${PROJECT_BINARY_DIR}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_${mode}
+                   -DCXX_COMPILER=${CMAKE_CXX_COMPILER} -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+  set_tests_properties(consumer_${mode} PROPERTIES TIMEOUT 900 LABELS consumer)
+endforeach()

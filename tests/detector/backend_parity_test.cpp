@@ -11,6 +11,7 @@
 #include "bfar/detector/detector.hpp"
 #include "bfar/core/domain.hpp"
 #include "bfar/detector/registry.hpp"
+#include "compiled_backends.hpp"
 #include "naive_reference.hpp"
 #include "test_scans.hpp"
 
@@ -74,7 +75,10 @@ TEST(ScalarOracle, AgreesWithTheNaiveImplementation) {
   }
 }
 
-class BackendParity : public ::testing::TestWithParam<std::string> {};
+class BackendParity : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override { test::skip_unless_supported(GetParam()); }
+};
 
 // Backends may take another path when maps are requested: test both.
 void expect_uint8_parity(const std::string& backend_name, const OutputRequest& request,
@@ -174,14 +178,7 @@ TEST_P(BackendParity, Float32DiffersOnlyAtTheThreshold) {
   EXPECT_LE(differing, cells / 1000000 + 1) << differing << " of " << cells << " cells differ";
 }
 
-std::vector<std::string> supported_backend_names() {
-  std::vector<std::string> names;
-  for (const Backend* b : compiled_backends())
-    if (b->supported()) names.emplace_back(b->name());
-  return names;
-}
-
-INSTANTIATE_TEST_SUITE_P(Compiled, BackendParity, ::testing::ValuesIn(supported_backend_names()),
+INSTANTIATE_TEST_SUITE_P(Compiled, BackendParity, ::testing::ValuesIn(test::compiled_backend_names()),
                          [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
 
 }  // namespace

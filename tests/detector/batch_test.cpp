@@ -29,6 +29,7 @@
 #include "../detector/test_scans.hpp"
 #include "bfar/core/error.hpp"
 #include "bfar/detector/registry.hpp"
+#include "compiled_backends.hpp"
 
 // ---------------------------------------------------------------------------
 // Counting replacements of every global allocation function. They count in
@@ -199,13 +200,6 @@ void expect_matches_detector(const DetectorConfig& config, const std::string& ba
   }
 }
 
-std::vector<std::string> supported_backend_names() {
-  std::vector<std::string> names;
-  for (const Backend* b : compiled_backends())
-    if (b->supported()) names.emplace_back(b->name());
-  return names;
-}
-
 /// Sets or unsets BFAR_THREADS for one scope, restoring the previous value.
 class ThreadsVariable {
  public:
@@ -233,6 +227,7 @@ class ThreadsVariable {
 
 class BatchParity : public ::testing::TestWithParam<std::tuple<std::string, int>> {
  protected:
+  void SetUp() override { test::skip_unless_supported(std::get<0>(GetParam())); }
   const std::string& backend() const { return std::get<0>(GetParam()); }
   int threads() const { return std::get<1>(GetParam()); }
 
@@ -319,7 +314,7 @@ TEST_P(BatchParity, NoAllocationOnceWarm) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Compiled, BatchParity,
-                         ::testing::Combine(::testing::ValuesIn(supported_backend_names()),
+                         ::testing::Combine(::testing::ValuesIn(test::compiled_backend_names()),
                                             ::testing::Values(1, 2, 4)),
                          [](const ::testing::TestParamInfo<BatchParity::ParamType>& p) {
                            return std::get<0>(p.param) + "_" +
