@@ -113,7 +113,7 @@ eval::GridSpec spec_of(const GridCommand& cmd) {
 
 odometry::OdometryConfig preset_for(const GridCommand& cmd, io::DatasetFormat format) {
   odometry::OdometryConfig c = odometry_preset_for(cmd.preset, format);
-  c.backend = cmd.backend;
+  c.features.backend = cmd.backend;
   return c;
 }
 

@@ -273,9 +273,9 @@ void run_datasets(const OdometryCommand& cmd, const CLI::App& sub) {
     run.sequence = &seq;
     run.sequence_name = seq.root().filename().string();
     run.config = odometry_preset_for(cmd.preset, seq.format());
-    run.config.backend = cmd.backend;
-    if (detector) run.config.detector = *detector;
-    const DetectorConfig& d = run.config.detector;
+    run.config.features.backend = cmd.backend;
+    if (detector) run.config.features.detector = *detector;
+    const DetectorConfig& d = run.config.features.detector;
     run.detector = d.detector == DetectorKind::kstrongest
                        ? kstrongest_of(d)
                        : NamedDetector{std::string(to_string(d.detector)), d, describe(d)};
@@ -327,7 +327,7 @@ void run_benchmark(const OdometryCommand& cmd) {
 
   const odometry::OdometryConfig base = [&] {
     auto c = odometry_preset_for(cmd.preset, io::DatasetFormat::oxford);
-    c.backend = cmd.backend;
+    c.features.backend = cmd.backend;
     return c;
   }();
   const auto make_run = [&](std::size_t s, const NamedDetector& d) {
@@ -336,7 +336,7 @@ void run_benchmark(const OdometryCommand& cmd) {
     r.sequence_name = std::string(sim::scenario_name(scenarios[s]));
     r.detector = d;
     r.config = base;
-    r.config.detector = d.config;
+    r.config.features.detector = d.config;
     odometry::validate(r.config);
     return r;
   };
@@ -344,7 +344,7 @@ void run_benchmark(const OdometryCommand& cmd) {
   // training sequence (the first scenario). Phase 2: the sweep's best on the
   // other sequences.
   std::vector<Run> runs;
-  const std::vector<NamedDetector> fixed = {paper_bfar(), kstrongest_of(base.detector),
+  const std::vector<NamedDetector> fixed = {paper_bfar(), kstrongest_of(base.features.detector),
                                             cfar_at(1e-2), cfar_at(1e-4)};
   const std::vector<NamedDetector> sweep = bfar_sweep();
   runs.reserve(sequences.size() * (fixed.size() + 1) + sweep.size());

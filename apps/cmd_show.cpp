@@ -83,8 +83,8 @@ odometry::OdometryConfig config_for(const ShowCommand& o, io::DatasetFormat form
   odometry::OdometryConfig config;
   try {
     config = odometry_preset_for(o.preset, format);
-    config.backend = o.backend;
-    if (detector) config.detector = *detector;
+    config.features.backend = o.backend;
+    if (detector) config.features.detector = *detector;
     odometry::validate(config);
   } catch (const ConfigError& e) {
     throw ConfigError(option_for_field(e.field()), e.value(), e.reason());
@@ -94,8 +94,9 @@ odometry::OdometryConfig config_for(const ShowCommand& o, io::DatasetFormat form
 
 template <class T>
 Detections detect(const odometry::OdometryConfig& config, const ScanView<T>& scan) {
-  const DetectorConfig d = odometry::detector_config(config);
-  Detector detector = config.backend.empty() ? Detector(d) : Detector(d, config.backend);
+  const DetectorConfig d = odometry::detector_config(config.features);
+  const std::string& backend = config.features.backend;
+  Detector detector = backend.empty() ? Detector(d) : Detector(d, backend);
   Detections out;
   detector.detect(scan, out);
   return out;
@@ -142,7 +143,7 @@ RgbImage show_sequence(const ShowCommand& o, const std::optional<DetectorConfig>
   const auto n = static_cast<std::size_t>(index);
   const odometry::OdometryConfig config = config_for(o, seq.format(), detector);
   shown.format = io::to_string(seq.format());
-  shown.detector = describe(odometry::detector_config(config));
+  shown.detector = describe(odometry::detector_config(config.features));
   shown.scan = n;
   shown.stamp_us = seq.stamp_us(n);
   if (!o.surface) {
@@ -150,7 +151,7 @@ RgbImage show_sequence(const ShowCommand& o, const std::optional<DetectorConfig>
     return picture(s.scan.view(), detect(config, s.scan.view()), nullptr, style, shown);
   }
   // The odometry over scans 0..n; scan n's detections come from the same extractor.
-  odometry::FeatureExtractor extractor(config);
+  odometry::FeatureExtractor extractor(config.features);
   odometry::Odometry odometry(config);
   odometry::FrameFeatures features;
   io::SequenceScan s;
@@ -195,7 +196,7 @@ RgbImage show_file(const ShowCommand& o, const std::optional<DetectorConfig>& de
   const io::AnyScanFile file = io::read_any_scan(o.path, read);
   const odometry::OdometryConfig config = config_for(o, dataset_of(file.format), detector);
   shown.format = io::to_string(file.format);
-  shown.detector = describe(odometry::detector_config(config));
+  shown.detector = describe(odometry::detector_config(config.features));
   return std::visit(
       [&](const auto& scan) {
         // A file has no stamp of its own: the first azimuth's, when it has one.

@@ -25,7 +25,7 @@ std::string preset_detectors() {
   std::string out;
   for (const char* name : {"cfear1", "cfear2", "cfear3"}) {
     if (!out.empty()) out += "; ";
-    out += std::string(name) + ": " + describe(odometry::preset(name).detector);
+    out += std::string(name) + ": " + describe(odometry::preset(name).features.detector);
   }
   return out;
 }

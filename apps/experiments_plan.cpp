@@ -127,7 +127,7 @@ ExperimentsData prepare_experiments(const ExperimentsConfig& config, bool quiet)
   for (std::size_t s = 0; s < data.sequences.size(); ++s) {
     ExperimentRun r;
     r.family = "kstrongest";
-    r.detector = data.sequences[s].odometry.detector;
+    r.detector = data.sequences[s].odometry.features.detector;
     r.label = "k=" + std::to_string(r.detector.k) + " z_min=" + number_text(r.detector.z_min);
     r.sequence = s;
     data.runs.push_back(std::move(r));
@@ -167,7 +167,7 @@ void run_experiments(ExperimentsData& data, const std::filesystem::path& grid_cs
         const ExperimentSequence& seq = data.sequences[run.sequence];
         eval::RunOptions o;
         o.odometry = seq.odometry;
-        o.odometry.detector = run.detector;
+        o.odometry.features.detector = run.detector;
         o.evaluation = data.config.evaluation;
         eval::GridRow key;
         key.a = run.detector.scale;

@@ -31,7 +31,7 @@ odometry::OdometryConfig odometry_preset_for(const std::string& preset, io::Data
                         : format == io::DatasetFormat::boreas ? "boreas"
                                                               : "oxford";
   odometry::OdometryConfig c = odometry::preset(preset, dataset);
-  c.reverse_sweep = false;
+  c.features.reverse_sweep = false;
   return c;
 }
 

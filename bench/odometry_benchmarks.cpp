@@ -107,9 +107,9 @@ int main(int argc, char** argv) {
     for (const char* preset : {"cfear3", "cfear2", "cfear1"})
       register_case(std::string(preset) + "/kstrongest", bfar::odometry::preset(preset));
     bfar::odometry::OdometryConfig paper = bfar::odometry::preset("cfear3");
-    paper.detector = bfar::eval::GridSpec::paper_window();
-    paper.detector.scale = 1.0;
-    paper.detector.offset = 20.0;
+    paper.features.detector = bfar::eval::GridSpec::paper_window();
+    paper.features.detector.scale = 1.0;
+    paper.features.detector.offset = 20.0;
     register_case("cfear3/bfar-paper", paper);
     benchmark::AddCustomContext("bfar_input", "simulated urban, seed 1, first " +
                                                   std::to_string(kFrames) +

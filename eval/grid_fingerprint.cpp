@@ -45,32 +45,32 @@ void add_detector(Lines& l, const DetectorConfig& d) {
 }
 
 void add_odometry(Lines& l, const odometry::OdometryConfig& c) {
-  l.add("odometry.min_range_m", c.min_range_m);
-  l.add("odometry.max_range_m", c.max_range_m);
-  l.add("odometry.reverse_sweep", c.reverse_sweep);
-  l.add("odometry.motion_compensation", c.motion_compensation);
-  l.add("odometry.grid_resolution_m", c.grid_resolution_m);
-  l.add("odometry.resample_factor", c.resample_factor);
-  l.add("odometry.min_points_per_cell", c.min_points_per_cell);
-  l.add("odometry.intensity_weighting", c.intensity_weighting);
-  l.add("odometry.max_condition_number", c.max_condition_number);
-  l.add("odometry.cost", odometry::to_string(c.cost));
-  l.add("odometry.loss", odometry::to_string(c.loss));
-  l.add("odometry.loss_scale", c.loss_scale);
-  l.add("odometry.weighting", odometry::to_string(c.weighting));
-  l.add("odometry.association_distance_m", c.association_distance_m);
-  l.add("odometry.coarse_association_factor", c.coarse_association_factor);
-  l.add("odometry.normal_angle_gate_deg", c.normal_angle_gate_deg);
-  l.add("odometry.max_rounds", c.max_rounds);
-  l.add("odometry.max_iterations", c.max_iterations);
-  l.add("odometry.solver_function_tolerance", c.solver_function_tolerance);
-  l.add("odometry.round_tolerance_m", c.round_tolerance_m);
-  l.add("odometry.round_tolerance_rad", c.round_tolerance_rad);
-  l.add("odometry.min_surface_points", c.min_surface_points);
-  l.add("odometry.min_correspondences", c.min_correspondences);
-  l.add("odometry.window_size", c.window_size);
-  l.add("odometry.keyframe_distance_m", c.keyframe_distance_m);
-  l.add("odometry.keyframe_angle_deg", c.keyframe_angle_deg);
+  l.add("odometry.min_range_m", c.features.min_range_m);
+  l.add("odometry.max_range_m", c.features.max_range_m);
+  l.add("odometry.reverse_sweep", c.features.reverse_sweep);
+  l.add("odometry.motion_compensation", c.features.motion_compensation);
+  l.add("odometry.grid_resolution_m", c.surface.grid_resolution_m);
+  l.add("odometry.resample_factor", c.surface.resample_factor);
+  l.add("odometry.min_points_per_cell", c.surface.min_points_per_cell);
+  l.add("odometry.intensity_weighting", c.surface.intensity_weighting);
+  l.add("odometry.max_condition_number", c.surface.max_condition_number);
+  l.add("odometry.cost", odometry::to_string(c.registration.cost));
+  l.add("odometry.loss", odometry::to_string(c.registration.loss));
+  l.add("odometry.loss_scale", c.registration.loss_scale);
+  l.add("odometry.weighting", odometry::to_string(c.registration.weighting));
+  l.add("odometry.association_distance_m", c.registration.association_distance_m);
+  l.add("odometry.coarse_association_factor", c.registration.coarse_association_factor);
+  l.add("odometry.normal_angle_gate_deg", c.registration.normal_angle_gate_deg);
+  l.add("odometry.max_rounds", c.registration.max_rounds);
+  l.add("odometry.max_iterations", c.registration.max_iterations);
+  l.add("odometry.solver_function_tolerance", c.registration.solver_function_tolerance);
+  l.add("odometry.round_tolerance_m", c.registration.round_tolerance_m);
+  l.add("odometry.round_tolerance_rad", c.registration.round_tolerance_rad);
+  l.add("odometry.min_surface_points", c.registration.min_surface_points);
+  l.add("odometry.min_correspondences", c.registration.min_correspondences);
+  l.add("odometry.window_size", c.keyframes.window_size);
+  l.add("odometry.keyframe_distance_m", c.keyframes.keyframe_distance_m);
+  l.add("odometry.keyframe_angle_deg", c.keyframes.keyframe_angle_deg);
 }
 
 void add_evaluation(Lines& l, const EvaluationConfig& e) {

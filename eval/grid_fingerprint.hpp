@@ -36,7 +36,7 @@ namespace bfar::eval {
 
 inline constexpr int kGridFingerprintVersion = 1;
 
-/// The canonical text described above. `odometry.detector` is ignored: the
+/// The canonical text described above. `odometry.features.detector` is ignored: the
 /// job's detector is `detector` (whose scale and offset are ignored too).
 std::string fingerprint_text(const odometry::OdometryConfig& odometry,
                              const DetectorConfig& detector, const EvaluationConfig& evaluation,

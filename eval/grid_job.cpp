@@ -48,7 +48,7 @@ Grid::Grid(GridSetup setup) : setup_(std::move(setup)) {
       throw ConfigError("sequence", name,
                         "two training sequences have this folder name (the grid's key)");
     odometry::OdometryConfig config = gs.odometry;
-    config.detector = detector;
+    config.features.detector = detector;
     odometry::validate(config);
     const std::size_t end = setup_.frames ? std::min(*setup_.frames, seq.size()) : seq.size();
     if (end == 0) throw ConfigError("sequence", name, "has no scans");
@@ -103,7 +103,7 @@ RunOptions Grid::run_options(std::size_t index) const {
   const GridJob j = job(index);
   RunOptions options;
   options.odometry = setup_.sequences[j.sequence].odometry;
-  options.odometry.detector = detector_at(setup_.spec, points_[j.point]);
+  options.odometry.features.detector = detector_at(setup_.spec, points_[j.point]);
   options.threads = 1;  // jobs run in parallel, not the stages of one job
   options.end = ends_[j.sequence];
   options.evaluation = setup_.evaluation;

@@ -34,7 +34,7 @@ RunResult run_on_scans(const io::Sequence& sequence, const std::vector<io::Seque
   const auto start = std::chrono::steady_clock::now();
   RunResult r;
   r.sequence = sequence.root().filename().string();
-  odometry::FeatureExtractor extractor(options.odometry);
+  odometry::FeatureExtractor extractor(options.odometry.features);
   odometry::Odometry odometry(options.odometry);
   odometry::FrameFeatures features;
   RunRecorder recorder(sequence, r);

@@ -69,7 +69,7 @@ RunResult run_sequence(const io::Sequence& sequence, const RunOptions& options) 
 
   const std::size_t threads = resolve_threads(options.threads);
   if (threads == 1) {
-    odometry::FeatureExtractor extractor(options.odometry);
+    odometry::FeatureExtractor extractor(options.odometry.features);
     Slot slot;
     while (auto scan = reader.next()) {
       slot.scan = std::move(*scan);
@@ -103,7 +103,8 @@ RunResult run_sequence(const io::Sequence& sequence, const RunOptions& options) 
                   [&](Slot* slot) {
                     auto& extractor = extractors.local();
                     if (!extractor)
-                      extractor = std::make_unique<odometry::FeatureExtractor>(options.odometry);
+                      extractor =
+                          std::make_unique<odometry::FeatureExtractor>(options.odometry.features);
                     extractor->extract(slot->scan.scan.view(), slot->scan.stamp_us,
                                        slot->features);
                     return slot;

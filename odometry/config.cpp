@@ -90,27 +90,27 @@ OdometryConfig preset(std::string_view name, std::string_view dataset) {
   }
   OdometryConfig c;  // shared values: 2.5-200 m, Huber 0.1, combined weights, 1.5 m / 5 deg
   if (name == "cfear1" || name == "cfear2") {
-    c.detector = kstrongest_detector(12, mulran ? 70.0 : 60.0);
-    c.grid_resolution_m = 3.5;
-    c.cost = CostKind::p2l;
-    c.intensity_weighting = mulran;
-    c.window_size = name == "cfear1" ? 1 : 3;
+    c.features.detector = kstrongest_detector(12, mulran ? 70.0 : 60.0);
+    c.surface.grid_resolution_m = 3.5;
+    c.registration.cost = CostKind::p2l;
+    c.surface.intensity_weighting = mulran;
+    c.keyframes.window_size = name == "cfear1" ? 1 : 3;
   } else if (name == "cfear3") {
-    c.detector = kstrongest_detector(40, 60.0);
-    c.grid_resolution_m = 3.0;
-    c.cost = CostKind::p2p;
-    c.intensity_weighting = true;
-    c.window_size = 4;
+    c.features.detector = kstrongest_detector(40, 60.0);
+    c.surface.grid_resolution_m = 3.0;
+    c.registration.cost = CostKind::p2p;
+    c.surface.intensity_weighting = true;
+    c.keyframes.window_size = 4;
   } else {
     throw ConfigError("preset", std::string(name), "expected cfear1, cfear2 or cfear3");
   }
-  c.resample_factor = 1.0;
-  c.association_distance_m = c.grid_resolution_m;
-  c.reverse_sweep = mulran;
+  c.surface.resample_factor = 1.0;
+  c.registration.association_distance_m = c.surface.grid_resolution_m;
+  c.features.reverse_sweep = mulran;
   return c;
 }
 
-void validate(const OdometryConfig& c) {
+void validate(const FeatureSettings& c) {
   if (!std::isfinite(c.min_range_m) || c.min_range_m < 0.0) {
     fail("min_range_m", c.min_range_m, "must be finite and >= 0");
   }
@@ -120,6 +120,9 @@ void validate(const OdometryConfig& c) {
   }
   // The detector as the pipeline runs it, range gate included.
   validate(detector_config(c));
+}
+
+void validate(const SurfaceSettings& c) {
   require_positive("grid_resolution_m", c.grid_resolution_m);
   if (!std::isfinite(c.resample_factor) || c.resample_factor < 1.0 || c.resample_factor > 16.0) {
     fail("resample_factor", c.resample_factor, "must be in [1, 16]");
@@ -134,6 +137,9 @@ void validate(const OdometryConfig& c) {
   if (!std::isfinite(c.max_condition_number) || c.max_condition_number <= 1.0) {
     fail("max_condition_number", c.max_condition_number, "must be finite and > 1");
   }
+}
+
+void validate(const RegistrationSettings& c) {
   if (c.loss != LossKind::none) require_positive("loss_scale", c.loss_scale);
   require_positive("association_distance_m", c.association_distance_m);
   if (!std::isfinite(c.coarse_association_factor) || c.coarse_association_factor < 1.0 ||
@@ -154,6 +160,9 @@ void validate(const OdometryConfig& c) {
   require_positive("round_tolerance_rad", c.round_tolerance_rad);
   require_at_least("min_surface_points", c.min_surface_points, 3);
   require_at_least("min_correspondences", c.min_correspondences, 3);
+}
+
+void validate(const KeyframeSettings& c) {
   require_at_least("window_size", c.window_size, 1);
   if (c.window_size > 64) fail("window_size", c.window_size, "must be at most 64");
   if (!std::isfinite(c.keyframe_distance_m) || c.keyframe_distance_m < 0.0) {
@@ -164,25 +173,36 @@ void validate(const OdometryConfig& c) {
   }
 }
 
-DetectorConfig detector_config(const OdometryConfig& config) {
-  DetectorConfig d = config.detector;
-  d.min_range_m = std::max(d.min_range_m, config.min_range_m);
-  d.max_range_m = std::min(d.max_range_m, config.max_range_m);
+void validate(const OdometryConfig& c) {
+  validate(c.features);
+  validate(c.surface);
+  validate(c.registration);
+  validate(c.keyframes);
+}
+
+DetectorConfig detector_config(const FeatureSettings& features) {
+  DetectorConfig d = features.detector;
+  d.min_range_m = std::max(d.min_range_m, features.min_range_m);
+  d.max_range_m = std::min(d.max_range_m, features.max_range_m);
   return d;
 }
 
-std::string describe(const OdometryConfig& c) {
+std::string describe(const OdometryConfig& config) {
+  const FeatureSettings& f = config.features;
+  const SurfaceSettings& s = config.surface;
+  const RegistrationSettings& r = config.registration;
+  const KeyframeSettings& k = config.keyframes;
   std::ostringstream out;
-  out << bfar::describe(c.detector) << " range=[" << c.min_range_m << ", " << c.max_range_m
-      << "] m r=" << c.grid_resolution_m << " f=" << c.resample_factor
-      << " s=" << c.window_size << " cost=" << to_string(c.cost) << " loss=" << to_string(c.loss)
-      << "(" << c.loss_scale << ") weights=" << to_string(c.weighting)
-      << " intensity_weighting=" << (c.intensity_weighting ? "on" : "off")
-      << " association=" << c.association_distance_m << " m normal_gate="
-      << c.normal_angle_gate_deg << " deg compensation=" << (c.motion_compensation ? "on" : "off")
-      << " keyframe=" << c.keyframe_distance_m << " m/" << c.keyframe_angle_deg << " deg"
-      << " sweep=" << (c.reverse_sweep ? "reversed" : "as-given");
-  if (!c.backend.empty()) out << " backend=" << c.backend;
+  out << bfar::describe(f.detector) << " range=[" << f.min_range_m << ", " << f.max_range_m
+      << "] m r=" << s.grid_resolution_m << " f=" << s.resample_factor << " s=" << k.window_size
+      << " cost=" << to_string(r.cost) << " loss=" << to_string(r.loss) << "(" << r.loss_scale
+      << ") weights=" << to_string(r.weighting)
+      << " intensity_weighting=" << (s.intensity_weighting ? "on" : "off")
+      << " association=" << r.association_distance_m << " m normal_gate=" << r.normal_angle_gate_deg
+      << " deg compensation=" << (f.motion_compensation ? "on" : "off")
+      << " keyframe=" << k.keyframe_distance_m << " m/" << k.keyframe_angle_deg << " deg"
+      << " sweep=" << (f.reverse_sweep ? "reversed" : "as-given");
+  if (!f.backend.empty()) out << " backend=" << f.backend;
   return out.str();
 }
 

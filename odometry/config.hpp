@@ -87,8 +87,14 @@ ResidualWeighting parse_weighting(std::string_view text, std::string_view field 
 /// (raw counts), through the one detector API.
 DetectorConfig kstrongest_detector(int k, double z_min);
 
-struct OdometryConfig {
-  // --- detection -------------------------------------------------------
+// The settings of each stage, used as is by that stage (no copies under
+// other names): FeatureExtractor takes FeatureSettings, SurfaceExtractor
+// SurfaceSettings, Registration RegistrationSettings, the keyframe window
+// and policy KeyframeSettings. OdometryConfig is just the four together.
+
+/// Detection, Cartesian points and their timing (features.hpp), and the
+/// motion compensation of those points (motion_compensation.hpp).
+struct FeatureSettings {
   /// Any detector of detector/ (BFAR, CA-CFAR, k-strongest, fixed). Its range
   /// gate is intersected with [min_range_m, max_range_m] (detector_config()).
   DetectorConfig detector = kstrongest_detector(40, 60.0);
@@ -101,8 +107,6 @@ struct OdometryConfig {
   /// other way than the dataset's vehicle frame (CFEAR "radar reversed").
   /// Applied to the angles of the scan view as given.
   bool reverse_sweep = false;
-
-  // --- motion compensation ---------------------------------------------
   /// Undo the skew of a scan taken while moving, with the current velocity
   /// estimate and the per-azimuth timestamps (no effect without timestamps).
   bool motion_compensation = true;
@@ -110,8 +114,10 @@ struct OdometryConfig {
   /// the azimuth index (features.hpp: recorded Navtech stamps are bursty
   /// host arrival times; the antenna turns at a constant rate).
   bool fit_azimuth_times = true;
+};
 
-  // --- oriented surface points -----------------------------------------
+/// Oriented surface points (surface_points.hpp).
+struct SurfaceSettings {
   double grid_resolution_m = 3.0;  ///< r: neighbourhood radius
   double resample_factor = 1.0;    ///< f: sampling grid of side r / f
   int min_points_per_cell = 6;     ///< fewer neighbours within r: no surface point
@@ -119,14 +125,16 @@ struct OdometryConfig {
   /// Reject a neighbourhood whose covariance has lambda_max / lambda_min
   /// above this (degenerate spread; its inverse would be meaningless).
   double max_condition_number = 1e5;
+};
 
-  // --- registration ----------------------------------------------------
+/// Registration against the keyframe window (registration.hpp).
+struct RegistrationSettings {
   CostKind cost = CostKind::p2p;
   LossKind loss = LossKind::huber;
   double loss_scale = 0.1;  ///< Huber delta / Cauchy c, in residual units (m for P2P/P2L)
   ResidualWeighting weighting = ResidualWeighting::combined;
   /// Largest distance between a source surface point (at the current
-  /// estimate) and its target in a keyframe.
+  /// estimate) and its target in a keyframe; also the keyframes' index cell.
   double association_distance_m = 3.0;
   /// The first round associates within factor * association_distance_m
   /// (coarse to fine); 1 disables it.
@@ -141,13 +149,24 @@ struct OdometryConfig {
   /// A fine round that moves the pose less than this has settled: stop.
   double round_tolerance_m = 5e-3;
   double round_tolerance_rad = 5e-4;
-  int min_surface_points = 10;   ///< fewer: the scan is degenerate (prediction)
+  /// Fewer in a scan: it is degenerate (prediction), and it does not become
+  /// a keyframe.
+  int min_surface_points = 10;
   int min_correspondences = 10;  ///< fewer in a round: registration fails (prediction)
+};
 
-  // --- keyframes -------------------------------------------------------
+/// The keyframe window and when a scan joins it (keyframes.hpp).
+struct KeyframeSettings {
   int window_size = 4;               ///< s: keyframes registered against jointly
   double keyframe_distance_m = 1.5;  ///< new keyframe after moving this far ...
   double keyframe_angle_deg = 5.0;   ///< ... or turning this much since the last one
+};
+
+struct OdometryConfig {
+  FeatureSettings features;
+  SurfaceSettings surface;
+  RegistrationSettings registration;
+  KeyframeSettings keyframes;
 };
 
 /// The published parameter sets: "cfear1", "cfear2", "cfear3" (see the
@@ -155,13 +174,20 @@ struct OdometryConfig {
 /// Throws ConfigError("preset", name, ...) or ConfigError("dataset", ...).
 OdometryConfig preset(std::string_view name, std::string_view dataset = "oxford");
 
-/// Throws ConfigError naming the first invalid field (the member's name,
-/// e.g. "grid_resolution_m", or the detector's own field), its value and why.
+/// Throw ConfigError naming the first invalid field (the member's own name
+/// within its settings, e.g. "grid_resolution_m" or "loss_scale", or the
+/// detector's own field), its value and why. validate(OdometryConfig)
+/// checks the four settings in the order features, surface, registration,
+/// keyframes.
+void validate(const FeatureSettings& features);
+void validate(const SurfaceSettings& surface);
+void validate(const RegistrationSettings& registration);
+void validate(const KeyframeSettings& keyframes);
 void validate(const OdometryConfig& config);
 
-/// The detector config the pipeline runs: config.detector with its range
+/// The detector config the pipeline runs: features.detector with its range
 /// gate intersected with [min_range_m, max_range_m].
-DetectorConfig detector_config(const OdometryConfig& config);
+DetectorConfig detector_config(const FeatureSettings& features);
 
 /// One line, e.g. "cost=p2p loss=huber(0.1) r=3 f=1 s=4 ...", for logs.
 std::string describe(const OdometryConfig& config);

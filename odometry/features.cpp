@@ -88,7 +88,7 @@ void FrameFeatures::clear() noexcept {
 
 template <class T>
 void features_from_detections(const ScanView<T>& scan, const Detections& detections,
-                              std::int64_t stamp_us, const OdometryConfig& config,
+                              std::int64_t stamp_us, const FeatureSettings& settings,
                               FrameFeatures& out) {
   const auto start = Clock::now();
   out.clear();
@@ -98,7 +98,7 @@ void features_from_detections(const ScanView<T>& scan, const Detections& detecti
                      std::to_string(scan.azimuths) + " x " + std::to_string(scan.bins));
   }
   try {
-    fill_offsets(scan, stamp_us, config.fit_azimuth_times, out);
+    fill_offsets(scan, stamp_us, settings.fit_azimuth_times, out);
   } catch (...) {
     out.clear();
     throw;
@@ -106,7 +106,7 @@ void features_from_detections(const ScanView<T>& scan, const Detections& detecti
   out.stamp_us = stamp_us;
   out.detections = detections.count();
   out.points.reserve(detections.count());
-  const double sign = config.reverse_sweep ? -1.0 : 1.0;
+  const double sign = settings.reverse_sweep ? -1.0 : 1.0;
   std::size_t current = scan.azimuths;  // no azimuth yet
   double c = 1.0, s = 0.0;
   for (const Detection& d : detections.points) {
@@ -116,7 +116,7 @@ void features_from_detections(const ScanView<T>& scan, const Detections& detecti
                        std::to_string(d.bin) + " lies outside the scan");
     }
     const double range = scan.range_of_bin(d.bin);
-    if (range < config.min_range_m || range > config.max_range_m) continue;
+    if (range < settings.min_range_m || range > settings.max_range_m) continue;
     if (d.azimuth != current) {
       current = d.azimuth;
       const double angle = scan.angles_rad.empty()
@@ -131,26 +131,26 @@ void features_from_detections(const ScanView<T>& scan, const Detections& detecti
 }
 
 template void features_from_detections(const ScanViewU8&, const Detections&, std::int64_t,
-                                       const OdometryConfig&, FrameFeatures&);
+                                       const FeatureSettings&, FrameFeatures&);
 template void features_from_detections(const ScanViewF32&, const Detections&, std::int64_t,
-                                       const OdometryConfig&, FrameFeatures&);
+                                       const FeatureSettings&, FrameFeatures&);
 
 namespace {
 
-const OdometryConfig& validated(const OdometryConfig& config) {
-  validate(config);
-  return config;
+const FeatureSettings& validated(const FeatureSettings& settings) {
+  validate(settings);
+  return settings;
 }
 
-Detector make_detector(const OdometryConfig& config) {
-  return config.backend.empty() ? Detector(detector_config(config))
-                                : Detector(detector_config(config), config.backend);
+Detector make_detector(const FeatureSettings& settings) {
+  return settings.backend.empty() ? Detector(detector_config(settings))
+                                  : Detector(detector_config(settings), settings.backend);
 }
 
 }  // namespace
 
-FeatureExtractor::FeatureExtractor(const OdometryConfig& config)
-    : config_(validated(config)), detector_(make_detector(config_)) {}
+FeatureExtractor::FeatureExtractor(const FeatureSettings& settings)
+    : settings_(validated(settings)), detector_(make_detector(settings_)) {}
 
 template <class T>
 void FeatureExtractor::run(const ScanView<T>& scan, std::int64_t stamp_us, FrameFeatures& out) {
@@ -162,7 +162,7 @@ void FeatureExtractor::run(const ScanView<T>& scan, std::int64_t stamp_us, Frame
     throw;
   }
   const double detect_ms = ms_since(start);
-  features_from_detections(scan, detections_, stamp_us, config_, out);
+  features_from_detections(scan, detections_, stamp_us, settings_, out);
   out.detect_ms = detect_ms;
 }
 

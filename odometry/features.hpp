@@ -7,7 +7,7 @@
 // Geometry: the point of bin b at azimuth a has range scan.range_of_bin(b)
 // (the bin centre) and angle theta = scan.angles_rad[a] (evenly spaced
 // 2 pi a / azimuths when the view has no angles; negated with
-// config.reverse_sweep), at (range cos theta, range sin theta). Points
+// settings.reverse_sweep), at (range cos theta, range sin theta). Points
 // outside [min_range_m, max_range_m] are dropped; azimuths flagged invalid
 // give none (the detector skips them).
 //
@@ -36,11 +36,11 @@
 // motion compensation will be applied.
 //
 // Contract:
-// - Deterministic: the same scan, stamp and config give the same features
+// - Deterministic: the same scan, stamp and settings give the same features
 //   on every thread and backend (the detector's detections are identical
 //   across backends for uint8 scans); points are ordered by azimuth, then bin.
 // - Errors: FeatureExtractor's constructor throws ConfigError (invalid
-//   config) or BackendError (unknown / unsupported backend). extract()
+//   settings) or BackendError (unknown / unsupported backend). extract()
 //   throws InputError for an inconsistent view (see validate_view), a
 //   non-finite float cell, or an azimuth timestamp more than
 //   kMaxAzimuthOffsetUs from stamp_us (naming the azimuth and the values).
@@ -93,20 +93,20 @@ struct FrameFeatures {
 /// not belong to the scan's shape. Allocation-free once `out` is warm.
 template <class T>
 void features_from_detections(const ScanView<T>& scan, const Detections& detections,
-                              std::int64_t stamp_us, const OdometryConfig& config,
+                              std::int64_t stamp_us, const FeatureSettings& settings,
                               FrameFeatures& out);
 
 class FeatureExtractor {
  public:
-  /// Validates `config` and builds its detector (detector_config(config)) on
-  /// config.backend, or the active backend when that is empty.
-  explicit FeatureExtractor(const OdometryConfig& config);
+  /// Validates `settings` and builds its detector (detector_config(settings))
+  /// on settings.backend, or the active backend when that is empty.
+  explicit FeatureExtractor(const FeatureSettings& settings);
 
   /// Detects on `scan` and fills `out`; `stamp_us` is the scan's time.
   void extract(const ScanViewU8& scan, std::int64_t stamp_us, FrameFeatures& out);
   void extract(const ScanViewF32& scan, std::int64_t stamp_us, FrameFeatures& out);
 
-  const OdometryConfig& config() const noexcept { return config_; }
+  const FeatureSettings& settings() const noexcept { return settings_; }
   const Detector& detector() const noexcept { return detector_; }
   /// The detections of the last extract() call.
   const Detections& detections() const noexcept { return detections_; }
@@ -115,7 +115,7 @@ class FeatureExtractor {
   template <class T>
   void run(const ScanView<T>& scan, std::int64_t stamp_us, FrameFeatures& out);
 
-  OdometryConfig config_;
+  FeatureSettings settings_;
   Detector detector_;
   Detections detections_;
 };

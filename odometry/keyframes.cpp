@@ -30,11 +30,12 @@ void KeyframeWindow::add(std::size_t scan_index, std::int64_t stamp_us, const io
   });
 }
 
-bool keyframe_due(const io::Pose2& last_keyframe, const io::Pose2& current, double distance_m,
-                  double angle_deg) noexcept {
+bool keyframe_due(const io::Pose2& last_keyframe, const io::Pose2& current,
+                  const KeyframeSettings& settings) noexcept {
   const io::Pose2 motion = io::between(last_keyframe, current);
   const double angle = std::abs(motion.yaw) * 180.0 / std::numbers::pi;
-  return motion.translation_norm() >= distance_m || angle >= angle_deg;
+  return motion.translation_norm() >= settings.keyframe_distance_m ||
+         angle >= settings.keyframe_angle_deg;
 }
 
 }  // namespace bfar::odometry

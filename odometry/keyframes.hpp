@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "bfar/io/pose2.hpp"
+#include "bfar/odometry/config.hpp"
 #include "bfar/odometry/spatial_hash.hpp"
 #include "bfar/odometry/surface_points.hpp"
 
@@ -59,9 +60,9 @@ class KeyframeWindow {
   double cell_m_;
 };
 
-/// True when `current` is at least `distance_m` or `angle_deg` away from
-/// `last_keyframe` (both T_{world<-.}).
-bool keyframe_due(const io::Pose2& last_keyframe, const io::Pose2& current, double distance_m,
-                  double angle_deg) noexcept;
+/// True when `current` is at least settings.keyframe_distance_m or
+/// settings.keyframe_angle_deg away from `last_keyframe` (both T_{world<-.}).
+bool keyframe_due(const io::Pose2& last_keyframe, const io::Pose2& current,
+                  const KeyframeSettings& settings) noexcept;
 
 }  // namespace bfar::odometry

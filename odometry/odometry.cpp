@@ -48,10 +48,11 @@ bool finite(const Twist2& v) noexcept {
 
 Odometry::Odometry(const OdometryConfig& config)
     : config_(validated(config)),
-      surface_params_(SurfaceParams::from(config_)),
-      registration_params_(RegistrationParams::from(config_)),
-      keyframes_(static_cast<std::size_t>(config_.window_size), config_.association_distance_m),
-      startup_window_(1, config_.association_distance_m) {}
+      // Keyframes are indexed with cells of the association distance: a
+      // fine round's association reaches one cell around.
+      keyframes_(static_cast<std::size_t>(config_.keyframes.window_size),
+                 config_.registration.association_distance_m),
+      startup_window_(1, config_.registration.association_distance_m) {}
 
 void Odometry::reset() noexcept {
   keyframes_.clear();
@@ -107,7 +108,7 @@ OdometryStep Odometry::process(const FrameFeatures& features) {
   const io::Pose2 prediction = scans_ > 0 ? pose_ * exp_twist(velocity_, dt) : io::Pose2{};
 
   // 2. Motion compensation with the current velocity estimate.
-  if (config_.motion_compensation) {
+  if (config_.features.motion_compensation) {
     compensate_motion(features, velocity_, compensated_);
   } else {
     compensated_.assign(features.points.begin(), features.points.end());
@@ -115,7 +116,7 @@ OdometryStep Odometry::process(const FrameFeatures& features) {
   step.timings.motion_comp_ms = laps.lap();
 
   // 3. Oriented surface points.
-  surface_extractor_.extract(compensated_, surface_params_, surface_);
+  surface_extractor_.extract(compensated_, config_.surface, surface_);
   step.surface_points = surface_.size();
   step.timings.surface_ms = laps.lap();
 
@@ -126,8 +127,7 @@ OdometryStep Odometry::process(const FrameFeatures& features) {
   } else if (!velocity_known_) {
     step.registration = startup_align(prediction, dt);
   } else {
-    step.registration = registration_.align(surface_, keyframes_, prediction,
-                                            registration_params_);
+    step.registration = registration_.align(surface_, keyframes_, prediction, config_.registration);
   }
   if (needs_startup_deskew(step, features)) startup_deskew(step, features, dt);
   step.timings.registration_ms = laps.lap();
@@ -151,7 +151,7 @@ RegistrationResult Odometry::startup_align(const io::Pose2& prediction, double d
   bool have = false;
   for (const double speed : kSpeedsMps) {
     const io::Pose2 guess = prediction * io::Pose2{speed * dt, 0.0, 0.0};
-    RegistrationResult r = registration_.align(surface_, keyframes_, guess, registration_params_);
+    RegistrationResult r = registration_.align(surface_, keyframes_, guess, config_.registration);
     const bool better =
         !have || (r.converged && !best.converged) ||
         (r.converged == best.converged &&
@@ -166,7 +166,7 @@ RegistrationResult Odometry::startup_align(const io::Pose2& prediction, double d
 
 bool Odometry::needs_startup_deskew(const OdometryStep& step,
                                     const FrameFeatures& features) const noexcept {
-  return !velocity_known_ && config_.motion_compensation && features.timed &&
+  return !velocity_known_ && config_.features.motion_compensation && features.timed &&
          startup_features_.timed && keyframes_.size() == 1 && step.registration.converged &&
          finite(step.registration.pose);
 }
@@ -189,15 +189,15 @@ void Odometry::startup_deskew(OdometryStep& step, const FrameFeatures& features,
     const Twist2 velocity = log_twist(io::between(first_pose, step.registration.pose), dt);
     if (!finite(velocity)) return;
     compensate_motion(startup_features_, velocity, compensated_);
-    surface_extractor_.extract(compensated_, surface_params_, startup_surface_);
+    surface_extractor_.extract(compensated_, config_.surface, startup_surface_);
     compensate_motion(features, velocity, compensated_);
-    surface_extractor_.extract(compensated_, surface_params_, startup_scan_surface_);
-    const auto min_points = static_cast<std::size_t>(config_.min_surface_points);
+    surface_extractor_.extract(compensated_, config_.surface, startup_scan_surface_);
+    const auto min_points = static_cast<std::size_t>(config_.registration.min_surface_points);
     if (startup_surface_.size() < min_points || startup_scan_surface_.size() < min_points) return;
     startup_window_.clear();
     startup_window_.add(first_index, first_stamp, first_pose, startup_surface_);
     const RegistrationResult again = registration_.align(
-        startup_scan_surface_, startup_window_, step.registration.pose, registration_params_);
+        startup_scan_surface_, startup_window_, step.registration.pose, config_.registration);
     if (!again.converged || !finite(again.pose)) return;
     step.registration = again;
     keyframes_.clear();
@@ -210,7 +210,8 @@ void Odometry::startup_deskew(OdometryStep& step, const FrameFeatures& features,
 void Odometry::accept(OdometryStep& step, const FrameFeatures& features,
                       const io::Pose2& prediction, double dt) {
   const bool registered = step.registration.converged && finite(step.registration.pose);
-  const bool enough = surface_.size() >= static_cast<std::size_t>(config_.min_surface_points);
+  const bool enough =
+      surface_.size() >= static_cast<std::size_t>(config_.registration.min_surface_points);
   const bool first_keyframe = keyframes_.empty() && enough;
   step.pose = registered ? step.registration.pose : prediction;
   step.degenerate = !registered && !first_keyframe;
@@ -222,10 +223,8 @@ void Odometry::accept(OdometryStep& step, const FrameFeatures& features,
       velocity_known_ = true;
     }
   }
-  if (first_keyframe ||
-      (registered && enough &&
-       keyframe_due(keyframes_.latest().pose, step.pose, config_.keyframe_distance_m,
-                    config_.keyframe_angle_deg))) {
+  if (first_keyframe || (registered && enough &&
+                         keyframe_due(keyframes_.latest().pose, step.pose, config_.keyframes))) {
     keyframes_.add(scans_, step.stamp_us, step.pose, surface_);
     step.keyframe = true;
     if (first_keyframe && !velocity_known_) startup_features_ = features;
@@ -239,7 +238,7 @@ void Odometry::accept(OdometryStep& step, const FrameFeatures& features,
 
 template <class T>
 OdometryStep Odometry::process_scan(const ScanView<T>& scan, std::int64_t stamp_us) {
-  if (!extractor_) extractor_.emplace(config_);
+  if (!extractor_) extractor_.emplace(config_.features);
   check_stamp(stamp_us);
   extractor_->extract(scan, stamp_us, features_);
   return process(features_);

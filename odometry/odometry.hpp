@@ -139,9 +139,7 @@ class Odometry {
   bool needs_startup_deskew(const OdometryStep& step, const FrameFeatures& features) const noexcept;
   void startup_deskew(OdometryStep& step, const FrameFeatures& features, double dt);
 
-  OdometryConfig config_;
-  SurfaceParams surface_params_;
-  RegistrationParams registration_params_;
+  OdometryConfig config_;                      // each stage reads its own settings of it
   std::optional<FeatureExtractor> extractor_;  // made on first process(scan)
   FrameFeatures features_;
   std::vector<RadarPoint> compensated_;

@@ -59,25 +59,6 @@ std::string_view to_string(RegistrationStatus status) noexcept {
   return "?";
 }
 
-RegistrationParams RegistrationParams::from(const OdometryConfig& c) noexcept {
-  RegistrationParams p;
-  p.cost = c.cost;
-  p.loss = c.loss;
-  p.loss_scale = c.loss_scale;
-  p.weighting = c.weighting;
-  p.association_distance_m = c.association_distance_m;
-  p.coarse_association_factor = c.coarse_association_factor;
-  p.normal_angle_gate_deg = c.normal_angle_gate_deg;
-  p.max_rounds = c.max_rounds;
-  p.max_iterations = c.max_iterations;
-  p.function_tolerance = c.solver_function_tolerance;
-  p.round_tolerance_m = c.round_tolerance_m;
-  p.round_tolerance_rad = c.round_tolerance_rad;
-  p.min_surface_points = c.min_surface_points;
-  p.min_correspondences = c.min_correspondences;
-  return p;
-}
-
 double residual_weight(ResidualWeighting weighting, const SurfacePoint& source_world,
                        const SurfacePoint& target) noexcept {
   return weight_of(weighting, source_world.normal, source_world, target);
@@ -101,11 +82,11 @@ std::span<const Correspondence> Registration::correspondences() const noexcept {
 
 void Registration::associate(std::span<const SurfacePoint> source, const KeyframeWindow& window,
                              const io::Pose2& pose, double gate,
-                             const RegistrationParams& params) {
+                             const RegistrationSettings& settings) {
   matches_.clear();
   const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
   const double gate2 = gate * gate;
-  const double cos_gate = std::cos(params.normal_angle_gate_deg * std::numbers::pi / 180.0);
+  const double cos_gate = std::cos(settings.normal_angle_gate_deg * std::numbers::pi / 180.0);
   for (std::size_t k = 0; k < window.size(); ++k) {
     const Keyframe& keyframe = window[k];
     const SpatialHash& index = keyframe.index;
@@ -136,14 +117,14 @@ void Registration::associate(std::span<const SurfacePoint> source, const Keyfram
       const SurfacePoint& tgt = keyframe.points[static_cast<std::size_t>(best_j)];
       matches_.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(k),
                           static_cast<std::uint32_t>(best_j),
-                          weight_of(params.weighting, n, src, tgt)});
+                          weight_of(settings.weighting, n, src, tgt)});
     }
   }
 }
 
 RegistrationResult Registration::align(std::span<const SurfacePoint> source,
                                        const KeyframeWindow& window, const io::Pose2& guess,
-                                       const RegistrationParams& params) {
+                                       const RegistrationSettings& settings) {
   RegistrationResult result;
   result.pose = guess;
   matches_.clear();
@@ -151,18 +132,18 @@ RegistrationResult Registration::align(std::span<const SurfacePoint> source,
     result.status = RegistrationStatus::no_keyframes;
     return result;
   }
-  if (source.size() < static_cast<std::size_t>(params.min_surface_points)) {
+  if (source.size() < static_cast<std::size_t>(settings.min_surface_points)) {
     result.status = RegistrationStatus::too_few_surface_points;
     return result;
   }
 
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_QR;
-  options.max_num_iterations = params.max_iterations;
+  options.max_num_iterations = settings.max_iterations;
   options.num_threads = 1;
   options.logging_type = ceres::SILENT;
   options.minimizer_progress_to_stdout = false;
-  options.function_tolerance = params.function_tolerance;
+  options.function_tolerance = settings.solver_function_tolerance;
 
   ceres::Problem::Options problem_options;
   problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -174,17 +155,17 @@ RegistrationResult Registration::align(std::span<const SurfacePoint> source,
   ceres::TerminationType last = ceres::NO_CONVERGENCE;
   Pools& pools = *pools_;
   const bool needs_loss =
-      params.loss != LossKind::none || params.weighting != ResidualWeighting::uniform;
+      settings.loss != LossKind::none || settings.weighting != ResidualWeighting::uniform;
 
-  for (int round = 0; round < params.max_rounds; ++round) {
-    const bool coarse = round == 0 && params.coarse_association_factor > 1.0;
-    const double gate = params.association_distance_m *
-                        (coarse ? params.coarse_association_factor : 1.0);
+  for (int round = 0; round < settings.max_rounds; ++round) {
+    const bool coarse = round == 0 && settings.coarse_association_factor > 1.0;
+    const double gate = settings.association_distance_m *
+                        (coarse ? settings.coarse_association_factor : 1.0);
     const double before[3] = {x[0], x[1], x[2]};
-    associate(source, window, {x[0], x[1], x[2]}, gate, params);
+    associate(source, window, {x[0], x[1], x[2]}, gate, settings);
     result.rounds = round + 1;
     result.correspondences = matches_.size();
-    if (matches_.size() < static_cast<std::size_t>(params.min_correspondences)) {
+    if (matches_.size() < static_cast<std::size_t>(settings.min_correspondences)) {
       result.status = RegistrationStatus::too_few_correspondences;
       return result;
     }
@@ -198,11 +179,11 @@ RegistrationResult Registration::align(std::span<const SurfacePoint> source,
       ceres::LossFunction* loss = nullptr;
       if (needs_loss) {
         WeightedLoss& l = pooled(pools.losses, m);
-        l.set(params.loss, params.loss_scale, match.weight);
+        l.set(settings.loss, settings.loss_scale, match.weight);
         loss = &l;
       }
       ceres::CostFunction* cost = nullptr;
-      switch (params.cost) {
+      switch (settings.cost) {
         case CostKind::p2l: {
           auto& f = pooled(pools.p2l, m);
           f.set(src.mean, tgt.mean, tgt.normal);
@@ -241,7 +222,7 @@ RegistrationResult Registration::align(std::span<const SurfacePoint> source,
     last = summary.termination_type;
     const double moved = std::hypot(x[0] - before[0], x[1] - before[1]);
     const double turned = std::abs(io::wrap_angle(x[2] - before[2]));
-    if (!coarse && moved < params.round_tolerance_m && turned < params.round_tolerance_rad) {
+    if (!coarse && moved < settings.round_tolerance_m && turned < settings.round_tolerance_rad) {
       settled = true;
       break;
     }
@@ -260,7 +241,7 @@ RegistrationResult Registration::align(std::span<const SurfacePoint> source,
   double residual[2] = {0.0, 0.0};
   for (std::size_t m = 0; m < matches_.size(); ++m) {
     double norm2 = 0.0;
-    switch (params.cost) {
+    switch (settings.cost) {
       case CostKind::p2l:
         pools.p2l[m]->Evaluate(parameters, residual, nullptr);
         norm2 = residual[0] * residual[0];
@@ -274,7 +255,7 @@ RegistrationResult Registration::align(std::span<const SurfacePoint> source,
         norm2 = residual[0] * residual[0] + residual[1] * residual[1];
         break;
     }
-    if (params.loss == LossKind::none || norm2 <= params.loss_scale * params.loss_scale) {
+    if (settings.loss == LossKind::none || norm2 <= settings.loss_scale * settings.loss_scale) {
       ++result.inliers;
     }
   }

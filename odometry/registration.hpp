@@ -10,7 +10,7 @@
 //  2. Solve: min_T sum_ij w_ij rho(|r_ij(T)|^2) with the configured cost
 //     (costs.hpp), loss and residual weights w_ij (config.hpp), a few
 //     Levenberg-Marquardt iterations (DENSE_QR, one thread: deterministic;
-//     stopping when the cost changes by less than function_tolerance).
+//     stopping when the cost changes by less than solver_function_tolerance).
 //  3. Stop when a fine round (one with D unscaled) moved T by less than
 //     round_tolerance_m and round_tolerance_rad: the associations are a
 //     fixed point.
@@ -56,25 +56,6 @@ enum class RegistrationStatus {
 
 std::string_view to_string(RegistrationStatus status) noexcept;
 
-struct RegistrationParams {
-  CostKind cost = CostKind::p2p;
-  LossKind loss = LossKind::huber;
-  double loss_scale = 0.1;
-  ResidualWeighting weighting = ResidualWeighting::combined;
-  double association_distance_m = 3.0;
-  double coarse_association_factor = 2.0;
-  double normal_angle_gate_deg = 30.0;
-  int max_rounds = 4;
-  int max_iterations = 10;
-  double function_tolerance = 1e-4;
-  double round_tolerance_m = 5e-3;
-  double round_tolerance_rad = 5e-4;
-  int min_surface_points = 10;
-  int min_correspondences = 10;
-
-  static RegistrationParams from(const OdometryConfig& config) noexcept;
-};
-
 struct RegistrationResult {
   io::Pose2 pose;  ///< T_{world<-scan}; the guess unless converged
   bool converged = false;
@@ -109,7 +90,7 @@ class Registration {
 
   /// Registers `source` (scan frame) against `window` from `guess`.
   RegistrationResult align(std::span<const SurfacePoint> source, const KeyframeWindow& window,
-                           const io::Pose2& guess, const RegistrationParams& params);
+                           const io::Pose2& guess, const RegistrationSettings& settings);
 
   /// The associations of the last round of the last align().
   std::span<const Correspondence> correspondences() const noexcept;
@@ -117,7 +98,7 @@ class Registration {
  private:
   struct Pools;
   void associate(std::span<const SurfacePoint> source, const KeyframeWindow& window,
-                 const io::Pose2& pose, double gate, const RegistrationParams& params);
+                 const io::Pose2& pose, double gate, const RegistrationSettings& settings);
 
   std::vector<Correspondence> matches_;
   std::unique_ptr<Pools> pools_;

@@ -31,16 +31,6 @@ Eigen::Matrix2d rotation(double yaw) noexcept {
 
 }  // namespace
 
-SurfaceParams SurfaceParams::from(const OdometryConfig& config) noexcept {
-  SurfaceParams p;
-  p.radius_m = config.grid_resolution_m;
-  p.resample_factor = config.resample_factor;
-  p.min_points = config.min_points_per_cell;
-  p.intensity_weighting = config.intensity_weighting;
-  p.max_condition_number = config.max_condition_number;
-  return p;
-}
-
 bool make_surface_point(const Eigen::Vector2d& mean, const Eigen::Matrix2d& covariance, int count,
                         const Eigen::Vector2d& sensor, double max_condition_number,
                         SurfacePoint& out) noexcept {
@@ -82,17 +72,17 @@ SurfacePoint transformed(const SurfacePoint& p, const io::Pose2& pose) noexcept 
   return q;
 }
 
-void SurfaceExtractor::extract(std::span<const RadarPoint> points, const SurfaceParams& params,
+void SurfaceExtractor::extract(std::span<const RadarPoint> points, const SurfaceSettings& settings,
                                std::vector<SurfacePoint>& out) {
   out.clear();
-  const double side = params.radius_m / params.resample_factor;
+  const double side = settings.grid_resolution_m / settings.resample_factor;
   grid_.build(points.size(), side, [&](std::size_t i, double& x, double& y) {
     x = points[i].x;
     y = points[i].y;
   });
-  const double r2 = params.radius_m * params.radius_m;
+  const double r2 = settings.grid_resolution_m * settings.grid_resolution_m;
   // A disc of radius r = f * side reaches ceil(f) cells away.
-  const auto reach = static_cast<std::int32_t>(std::ceil(params.resample_factor - 1e-9));
+  const auto reach = static_cast<std::int32_t>(std::ceil(settings.resample_factor - 1e-9));
   const Eigen::Vector2d sensor = Eigen::Vector2d::Zero();
   for (std::size_t k = 0; k < grid_.cells(); ++k) {
     const auto members = grid_.cell_points(k);
@@ -112,8 +102,8 @@ void SurfaceExtractor::extract(std::span<const RadarPoint> points, const Surface
         for (const std::uint32_t i : grid_.points_in(centre.ix + dx, centre.iy + dy)) {
           const double ex = points[i].x - cx, ey = points[i].y - cy;
           if (ex * ex + ey * ey > r2) continue;
-          const double w = params.intensity_weighting ? static_cast<double>(points[i].intensity)
-                                                      : 1.0;
+          const double w =
+              settings.intensity_weighting ? static_cast<double>(points[i].intensity) : 1.0;
           ++count;
           w_sum += w;
           sx += w * ex;
@@ -124,14 +114,14 @@ void SurfaceExtractor::extract(std::span<const RadarPoint> points, const Surface
         }
       }
     }
-    if (count < params.min_points || !(w_sum > 0.0)) continue;
+    if (count < settings.min_points_per_cell || !(w_sum > 0.0)) continue;
     const double mx = sx / w_sum, my = sy / w_sum;
     Eigen::Matrix2d covariance;
     covariance << sxx / w_sum - mx * mx, sxy / w_sum - mx * my, sxy / w_sum - mx * my,
         syy / w_sum - my * my;
     SurfacePoint sp;
     if (make_surface_point(Eigen::Vector2d(cx + mx, cy + my), covariance, count, sensor,
-                           params.max_condition_number, sp)) {
+                           settings.max_condition_number, sp)) {
       out.push_back(sp);
     }
   }

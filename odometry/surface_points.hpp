@@ -48,16 +48,6 @@ struct SurfacePoint {
   int count = 0;           ///< points in the neighbourhood
 };
 
-struct SurfaceParams {
-  double radius_m = 3.0;        ///< r
-  double resample_factor = 1.0; ///< f (grid side r / f)
-  int min_points = 6;
-  bool intensity_weighting = true;
-  double max_condition_number = 1e5;
-
-  static SurfaceParams from(const OdometryConfig& config) noexcept;
-};
-
 /// Builds the surface point of the given covariance statistics (helper
 /// shared with the transform): eigen-decomposition, normal towards
 /// `sensor`, information factor. Returns false when ill-conditioned.
@@ -72,7 +62,7 @@ SurfacePoint transformed(const SurfacePoint& p, const io::Pose2& pose) noexcept;
 class SurfaceExtractor {
  public:
   /// Surface points of `points` (scan frame, sensor at the origin) into `out`.
-  void extract(std::span<const RadarPoint> points, const SurfaceParams& params,
+  void extract(std::span<const RadarPoint> points, const SurfaceSettings& settings,
                std::vector<SurfacePoint>& out);
 
  private:

@@ -78,9 +78,9 @@ TEST_F(GridRunTest, JobsEqualOneOffRuns) {
     const io::Sequence& seq = *seqs[j % 2];
     RunOptions one_off;
     one_off.odometry = test::test_odometry();
-    one_off.odometry.detector = GridSpec::paper_window();
-    one_off.odometry.detector.scale = a;
-    one_off.odometry.detector.offset = 20.0;
+    one_off.odometry.features.detector = GridSpec::paper_window();
+    one_off.odometry.features.detector.scale = a;
+    one_off.odometry.features.detector.offset = 20.0;
     one_off.evaluation = test::short_evaluation();
     one_off.threads = 2;
     const RunResult r = run_sequence(seq, one_off);
@@ -188,7 +188,7 @@ TEST_F(GridRunTest, FingerprintCoversEverythingButTheCell) {
   GridSetup s = base;
   s.spec.a = {2.0, 3.0};
   s.spec.b = {40.0};
-  s.sequences[0].odometry.backend = "scalar";
+  s.sequences[0].odometry.features.backend = "scalar";
   EXPECT_EQ(fp(s), reference) << "a, b and the backend are not part of it";
   s = base;
   s.frames = 12;
@@ -196,10 +196,10 @@ TEST_F(GridRunTest, FingerprintCoversEverythingButTheCell) {
   s.frames = 16;  // all of it: the same scans as no limit
   EXPECT_EQ(fp(s), reference);
   s = base;
-  s.sequences[0].odometry.grid_resolution_m = 3.5;
+  s.sequences[0].odometry.surface.grid_resolution_m = 3.5;
   EXPECT_NE(fp(s), reference);
   s = base;
-  s.sequences[0].odometry.max_rounds = 3;
+  s.sequences[0].odometry.registration.max_rounds = 3;
   EXPECT_NE(fp(s), reference);
   s = base;
   s.spec.detector.train = 12;

@@ -73,7 +73,7 @@ inline EvaluationConfig short_evaluation() {
 /// already apply the dataset's sweep direction.
 inline odometry::OdometryConfig test_odometry() {
   odometry::OdometryConfig c = odometry::preset("cfear3");
-  c.reverse_sweep = false;
+  c.features.reverse_sweep = false;
   return c;
 }
 

@@ -59,7 +59,7 @@ TEST(RealOxfordClip, StampIsTheFirstAzimuthAndGroundTruthTheSweepMiddle) {
     source.emplace_back(std::stoll(f[8]), std::stoll(f[0]));
   }
   ASSERT_EQ(source.size(), 5u);
-  odometry::FeatureExtractor extractor(odometry::preset("cfear3"));
+  odometry::FeatureExtractor extractor(odometry::preset("cfear3").features);
   odometry::FrameFeatures features;
   for (std::size_t i = 0; i < seq.size(); ++i) {
     const io::SequenceScan s = seq.read(i);
@@ -106,7 +106,7 @@ TEST(RealOxfordClip, DeskewingHelps) {
   BFAR_SKIP_WITHOUT_CLIP(dir);
   const io::Sequence seq = io::Sequence::open(dir);
   odometry::OdometryConfig plain = odometry::preset("cfear3");
-  plain.motion_compensation = false;
+  plain.features.motion_compensation = false;
   const RunResult with = run(seq, odometry::preset("cfear3"));
   const RunResult without = run(seq, plain);
   ASSERT_TRUE(with.evaluation && with.evaluation->rpe);

@@ -21,45 +21,45 @@ TEST(OdometryConfig, DefaultsAreCfear3OnOxford) {
 
 TEST(OdometryConfig, PresetsMatchThePublishedParameterFiles) {
   const OdometryConfig c1 = preset("cfear1");
-  EXPECT_EQ(c1.detector.detector, DetectorKind::kstrongest);
-  EXPECT_EQ(c1.detector.k, 12);
-  EXPECT_EQ(c1.detector.z_min, 60.0);
-  EXPECT_EQ(c1.grid_resolution_m, 3.5);
-  EXPECT_EQ(c1.resample_factor, 1.0);
-  EXPECT_EQ(c1.window_size, 1);
-  EXPECT_EQ(c1.cost, CostKind::p2l);
-  EXPECT_EQ(c1.loss, LossKind::huber);
-  EXPECT_EQ(c1.loss_scale, 0.1);
-  EXPECT_FALSE(c1.intensity_weighting);
-  EXPECT_EQ(c1.weighting, ResidualWeighting::combined);
-  EXPECT_EQ(c1.min_range_m, 2.5);
-  EXPECT_EQ(c1.max_range_m, 200.0);
-  EXPECT_EQ(c1.keyframe_distance_m, 1.5);
-  EXPECT_EQ(c1.keyframe_angle_deg, 5.0);
-  EXPECT_TRUE(c1.motion_compensation);
-  EXPECT_FALSE(c1.reverse_sweep);
+  EXPECT_EQ(c1.features.detector.detector, DetectorKind::kstrongest);
+  EXPECT_EQ(c1.features.detector.k, 12);
+  EXPECT_EQ(c1.features.detector.z_min, 60.0);
+  EXPECT_EQ(c1.surface.grid_resolution_m, 3.5);
+  EXPECT_EQ(c1.surface.resample_factor, 1.0);
+  EXPECT_EQ(c1.keyframes.window_size, 1);
+  EXPECT_EQ(c1.registration.cost, CostKind::p2l);
+  EXPECT_EQ(c1.registration.loss, LossKind::huber);
+  EXPECT_EQ(c1.registration.loss_scale, 0.1);
+  EXPECT_FALSE(c1.surface.intensity_weighting);
+  EXPECT_EQ(c1.registration.weighting, ResidualWeighting::combined);
+  EXPECT_EQ(c1.features.min_range_m, 2.5);
+  EXPECT_EQ(c1.features.max_range_m, 200.0);
+  EXPECT_EQ(c1.keyframes.keyframe_distance_m, 1.5);
+  EXPECT_EQ(c1.keyframes.keyframe_angle_deg, 5.0);
+  EXPECT_TRUE(c1.features.motion_compensation);
+  EXPECT_FALSE(c1.features.reverse_sweep);
 
   const OdometryConfig c2 = preset("cfear2");
-  EXPECT_EQ(c2.window_size, 3);
-  EXPECT_EQ(c2.cost, CostKind::p2l);
-  EXPECT_EQ(c2.detector.k, 12);
+  EXPECT_EQ(c2.keyframes.window_size, 3);
+  EXPECT_EQ(c2.registration.cost, CostKind::p2l);
+  EXPECT_EQ(c2.features.detector.k, 12);
 
   const OdometryConfig c3 = preset("cfear3");
-  EXPECT_EQ(c3.detector.k, 40);
-  EXPECT_EQ(c3.detector.z_min, 60.0);
-  EXPECT_EQ(c3.grid_resolution_m, 3.0);
-  EXPECT_EQ(c3.window_size, 4);
-  EXPECT_EQ(c3.cost, CostKind::p2p);
-  EXPECT_TRUE(c3.intensity_weighting);
-  EXPECT_EQ(c3.association_distance_m, 3.0);
+  EXPECT_EQ(c3.features.detector.k, 40);
+  EXPECT_EQ(c3.features.detector.z_min, 60.0);
+  EXPECT_EQ(c3.surface.grid_resolution_m, 3.0);
+  EXPECT_EQ(c3.keyframes.window_size, 4);
+  EXPECT_EQ(c3.registration.cost, CostKind::p2p);
+  EXPECT_TRUE(c3.surface.intensity_weighting);
+  EXPECT_EQ(c3.registration.association_distance_m, 3.0);
 
   // MulRan: z_min 70 for CFEAR-1/2, intensity weighting on, reversed sweep.
   const OdometryConfig m1 = preset("cfear1", "mulran");
-  EXPECT_EQ(m1.detector.z_min, 70.0);
-  EXPECT_TRUE(m1.intensity_weighting);
-  EXPECT_TRUE(m1.reverse_sweep);
-  EXPECT_EQ(preset("cfear3", "mulran").detector.z_min, 60.0);
-  EXPECT_FALSE(preset("cfear3", "boreas").reverse_sweep);
+  EXPECT_EQ(m1.features.detector.z_min, 70.0);
+  EXPECT_TRUE(m1.surface.intensity_weighting);
+  EXPECT_TRUE(m1.features.reverse_sweep);
+  EXPECT_EQ(preset("cfear3", "mulran").features.detector.z_min, 60.0);
+  EXPECT_FALSE(preset("cfear3", "boreas").features.reverse_sweep);
   for (const char* name : {"cfear1", "cfear2", "cfear3"}) {
     for (const char* dataset : {"oxford", "mulran", "boreas"}) {
       EXPECT_NO_THROW(validate(preset(name, dataset))) << name << " " << dataset;
@@ -101,44 +101,50 @@ void expect_invalid(const std::function<void(OdometryConfig&)>& change, const st
 TEST(OdometryConfig, ValidateNamesTheFieldAndValue) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  expect_invalid([](auto& c) { c.min_range_m = -1.0; }, "min_range_m", "-1");
-  expect_invalid([&](auto& c) { c.max_range_m = inf; }, "max_range_m", "inf");
-  expect_invalid([](auto& c) { c.max_range_m = 2.0; }, "max_range_m", "2");
-  expect_invalid([](auto& c) { c.grid_resolution_m = 0.0; }, "grid_resolution_m", "0");
-  expect_invalid([](auto& c) { c.grid_resolution_m = 0.01; }, "grid_resolution_m", "0.01");
-  expect_invalid([](auto& c) { c.resample_factor = 0.5; }, "resample_factor", "0.5");
-  expect_invalid([](auto& c) { c.min_points_per_cell = 2; }, "min_points_per_cell", "2");
-  expect_invalid([](auto& c) { c.max_condition_number = 1.0; }, "max_condition_number", "1");
-  expect_invalid([&](auto& c) { c.loss_scale = nan; }, "loss_scale", "nan");
-  expect_invalid([](auto& c) { c.association_distance_m = -3.0; }, "association_distance_m",
-                 "-3");
-  expect_invalid([](auto& c) { c.coarse_association_factor = 0.5; },
+  expect_invalid([](auto& c) { c.features.min_range_m = -1.0; }, "min_range_m", "-1");
+  expect_invalid([&](auto& c) { c.features.max_range_m = inf; }, "max_range_m", "inf");
+  expect_invalid([](auto& c) { c.features.max_range_m = 2.0; }, "max_range_m", "2");
+  expect_invalid([](auto& c) { c.surface.grid_resolution_m = 0.0; }, "grid_resolution_m", "0");
+  expect_invalid([](auto& c) { c.surface.grid_resolution_m = 0.01; }, "grid_resolution_m", "0.01");
+  expect_invalid([](auto& c) { c.surface.resample_factor = 0.5; }, "resample_factor", "0.5");
+  expect_invalid([](auto& c) { c.surface.min_points_per_cell = 2; }, "min_points_per_cell", "2");
+  expect_invalid([](auto& c) { c.surface.max_condition_number = 1.0; }, "max_condition_number",
+                 "1");
+  expect_invalid([&](auto& c) { c.registration.loss_scale = nan; }, "loss_scale", "nan");
+  expect_invalid([](auto& c) { c.registration.association_distance_m = -3.0; },
+                 "association_distance_m", "-3");
+  expect_invalid([](auto& c) { c.registration.coarse_association_factor = 0.5; },
                  "coarse_association_factor", "0.5");
-  expect_invalid([](auto& c) { c.normal_angle_gate_deg = 0.0; }, "normal_angle_gate_deg", "0");
-  expect_invalid([](auto& c) { c.max_rounds = 0; }, "max_rounds", "0");
-  expect_invalid([](auto& c) { c.max_iterations = 0; }, "max_iterations", "0");
-  expect_invalid([](auto& c) { c.solver_function_tolerance = 1.0; }, "solver_function_tolerance", "1");
-  expect_invalid([](auto& c) { c.round_tolerance_m = 0.0; }, "round_tolerance_m", "0");
-  expect_invalid([](auto& c) { c.min_surface_points = 1; }, "min_surface_points", "1");
-  expect_invalid([](auto& c) { c.min_correspondences = 0; }, "min_correspondences", "0");
-  expect_invalid([](auto& c) { c.window_size = 0; }, "window_size", "0");
-  expect_invalid([](auto& c) { c.window_size = 65; }, "window_size", "65");
-  expect_invalid([](auto& c) { c.keyframe_distance_m = -1.0; }, "keyframe_distance_m", "-1");
-  expect_invalid([&](auto& c) { c.keyframe_angle_deg = nan; }, "keyframe_angle_deg", "nan");
+  expect_invalid([](auto& c) { c.registration.normal_angle_gate_deg = 0.0; },
+                 "normal_angle_gate_deg", "0");
+  expect_invalid([](auto& c) { c.registration.max_rounds = 0; }, "max_rounds", "0");
+  expect_invalid([](auto& c) { c.registration.max_iterations = 0; }, "max_iterations", "0");
+  expect_invalid([](auto& c) { c.registration.solver_function_tolerance = 1.0; },
+                 "solver_function_tolerance", "1");
+  expect_invalid([](auto& c) { c.registration.round_tolerance_m = 0.0; }, "round_tolerance_m", "0");
+  expect_invalid([](auto& c) { c.registration.min_surface_points = 1; }, "min_surface_points", "1");
+  expect_invalid([](auto& c) { c.registration.min_correspondences = 0; }, "min_correspondences",
+                 "0");
+  expect_invalid([](auto& c) { c.keyframes.window_size = 0; }, "window_size", "0");
+  expect_invalid([](auto& c) { c.keyframes.window_size = 65; }, "window_size", "65");
+  expect_invalid([](auto& c) { c.keyframes.keyframe_distance_m = -1.0; }, "keyframe_distance_m",
+                 "-1");
+  expect_invalid([&](auto& c) { c.keyframes.keyframe_angle_deg = nan; }, "keyframe_angle_deg",
+                 "nan");
   // The detector's own validation, with its own field names.
-  expect_invalid([](auto& c) { c.detector.k = 0; }, "k", "0");
+  expect_invalid([](auto& c) { c.features.detector.k = 0; }, "k", "0");
   // Loss none ignores the scale.
   OdometryConfig c;
-  c.loss = LossKind::none;
-  c.loss_scale = 0.0;
+  c.registration.loss = LossKind::none;
+  c.registration.loss_scale = 0.0;
   EXPECT_NO_THROW(validate(c));
 }
 
 TEST(OdometryConfig, DetectorGateIsIntersectedWithTheOdometryRange) {
   OdometryConfig c;
-  c.detector.min_range_m = 1.0;
-  c.detector.max_range_m = 100.0;
-  const DetectorConfig d = detector_config(c);
+  c.features.detector.min_range_m = 1.0;
+  c.features.detector.max_range_m = 100.0;
+  const DetectorConfig d = detector_config(c.features);
   EXPECT_EQ(d.min_range_m, 2.5);
   EXPECT_EQ(d.max_range_m, 100.0);
 }

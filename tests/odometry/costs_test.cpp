@@ -159,8 +159,8 @@ TEST(Costs, ResidualWeightsFollowTheirDefinition) {
 void expect_recovers_offset(CostKind cost, LossKind loss, double tol_m, double tol_deg) {
   const io::Pose2 truth{0.5, -0.3, 3.0 * kDeg};
   const auto world = test::corner_world();
-  SurfaceParams surface;
-  surface.radius_m = 3.0;
+  SurfaceSettings surface;
+  surface.grid_resolution_m = 3.0;
   SurfaceExtractor extractor;
   std::vector<SurfacePoint> target, source;
   KeyframeWindow window(3, 3.0);
@@ -173,12 +173,12 @@ void expect_recovers_offset(CostKind cost, LossKind loss, double tol_m, double t
   extractor.extract(test::sample_world(world, truth, 15.0, 0.03, 12), surface, source);
   ASSERT_GT(source.size(), 40u);
 
-  RegistrationParams params;
-  params.cost = cost;
-  params.loss = loss;
-  params.association_distance_m = 3.0;
+  RegistrationSettings settings;
+  settings.cost = cost;
+  settings.loss = loss;
+  settings.association_distance_m = 3.0;
   Registration registration;
-  const RegistrationResult result = registration.align(source, window, io::Pose2{}, params);
+  const RegistrationResult result = registration.align(source, window, io::Pose2{}, settings);
   ASSERT_TRUE(result.converged) << to_string(result.status);
   EXPECT_EQ(result.status, RegistrationStatus::converged);
   EXPECT_NEAR(result.pose.x, truth.x, tol_m) << to_string(cost);
@@ -209,10 +209,10 @@ TEST(Costs, CauchyAndNoLossRecoverTheOffsetToo) {
 
 TEST(Registration, ReportsWhyItCannotRegister) {
   Registration registration;
-  RegistrationParams params;
+  RegistrationSettings settings;
   std::vector<SurfacePoint> source(20);
   KeyframeWindow empty(2, 3.0);
-  RegistrationResult r = registration.align(source, empty, io::Pose2{1.0, 2.0, 0.1}, params);
+  RegistrationResult r = registration.align(source, empty, io::Pose2{1.0, 2.0, 0.1}, settings);
   EXPECT_FALSE(r.converged);
   EXPECT_EQ(r.status, RegistrationStatus::no_keyframes);
   EXPECT_EQ(r.pose.x, 1.0);
@@ -221,12 +221,12 @@ TEST(Registration, ReportsWhyItCannotRegister) {
   const auto points = test::sample_world(test::corner_world(), io::Pose2{}, 15.0, 0.03, 3);
   std::vector<SurfacePoint> target;
   SurfaceExtractor extractor;
-  extractor.extract(points, SurfaceParams{}, target);
+  extractor.extract(points, SurfaceSettings{}, target);
   window.add(0, 0, io::Pose2{}, target);
-  r = registration.align(std::span(target).first(5), window, io::Pose2{}, params);
+  r = registration.align(std::span(target).first(5), window, io::Pose2{}, settings);
   EXPECT_EQ(r.status, RegistrationStatus::too_few_surface_points);
   // A guess 50 m away finds nothing to associate with.
-  r = registration.align(target, window, io::Pose2{50.0, 50.0, 0.0}, params);
+  r = registration.align(target, window, io::Pose2{50.0, 50.0, 0.0}, settings);
   EXPECT_EQ(r.status, RegistrationStatus::too_few_correspondences);
   EXPECT_EQ(r.pose.x, 50.0);
   EXPECT_FALSE(std::string(to_string(r.status)).empty());

@@ -12,8 +12,8 @@ namespace bfar::odometry {
 namespace {
 
 // 8 azimuths x 200 bins, fixed threshold 100: only the cells set below are detections.
-OdometryConfig fixed_config() {
-  OdometryConfig c;
+FeatureSettings fixed_settings() {
+  FeatureSettings c;
   c.detector = DetectorConfig{};
   c.detector.detector = DetectorKind::fixed;
   c.detector.offset = 100.0;
@@ -38,7 +38,7 @@ TEST(Features, BurstyAzimuthStampsAreFittedToTheirLine) {
   // True times 1000 + 100 a; arrivals in two bursts of four: +-150 us off.
   const std::int64_t jitter[8] = {150, 50, -50, -150, 150, 50, -50, -150};
   for (std::size_t a = 0; a < 8; ++a) scan.timestamps_us[a] += jitter[a];
-  OdometryConfig config = fixed_config();
+  FeatureSettings config = fixed_settings();
   FrameFeatures fitted, raw;
   FeatureExtractor(config).extract(scan.view(), 1000, fitted);
   config.fit_azimuth_times = false;
@@ -62,7 +62,7 @@ TEST(Features, BurstyAzimuthStampsAreFittedToTheirLine) {
 
 TEST(Features, PolarToCartesianWithTimeOffsets) {
   const ScanU8 scan = small_scan();
-  FeatureExtractor extractor(fixed_config());
+  FeatureExtractor extractor(fixed_settings());
   FrameFeatures f;
   extractor.extract(scan.view(), 1300, f);
   EXPECT_EQ(f.stamp_us, 1300);
@@ -88,7 +88,7 @@ TEST(Features, PolarToCartesianWithTimeOffsets) {
   // Explicit angles are used as given; reverse_sweep mirrors them.
   ScanU8 turned = scan;
   for (std::size_t a = 0; a < 8; ++a) turned.angles_rad[a] = 0.1 * static_cast<double>(a);
-  OdometryConfig reversed = fixed_config();
+  FeatureSettings reversed = fixed_settings();
   reversed.reverse_sweep = true;
   FeatureExtractor mirrored(reversed);
   mirrored.extract(turned.view(), 1300, f);
@@ -99,7 +99,7 @@ TEST(Features, PolarToCartesianWithTimeOffsets) {
 
 TEST(Features, RangeGateInvalidAzimuthsAndUntimedScans) {
   ScanU8 scan = small_scan();
-  OdometryConfig gated = fixed_config();
+  FeatureSettings gated = fixed_settings();
   gated.min_range_m = 3.0;
   gated.max_range_m = 6.0;
   FeatureExtractor extractor(gated);
@@ -109,7 +109,7 @@ TEST(Features, RangeGateInvalidAzimuthsAndUntimedScans) {
   EXPECT_NEAR(std::hypot(f.points[0].x, f.points[0].y), 5.025, 1e-12);
 
   scan.valid[5] = 0;
-  FeatureExtractor all(fixed_config());
+  FeatureExtractor all(fixed_settings());
   all.extract(scan.view(), 1300, f);
   ASSERT_EQ(f.points.size(), 1u);
   EXPECT_EQ(f.points[0].azimuth, 2u);
@@ -129,7 +129,7 @@ TEST(Features, RangeGateInvalidAzimuthsAndUntimedScans) {
 TEST(Features, BadInputsAreInputErrors) {
   ScanU8 scan = small_scan();
   scan.timestamps_us[6] = 1000 + 2 * kMaxAzimuthOffsetUs;
-  FeatureExtractor extractor(fixed_config());
+  FeatureExtractor extractor(fixed_settings());
   FrameFeatures f;
   f.points.push_back({});
   try {
@@ -141,8 +141,9 @@ TEST(Features, BadInputsAreInputErrors) {
   EXPECT_TRUE(f.points.empty());  // left cleared
 
   const ScanU8 other = ScanU8::zeros(4, 50);
-  EXPECT_THROW(features_from_detections(other.view(), extractor.detections(), 0, fixed_config(), f),
-               InputError);
+  EXPECT_THROW(
+      features_from_detections(other.view(), extractor.detections(), 0, fixed_settings(), f),
+      InputError);
   // An inconsistent view (metadata of the wrong length) is the detector's InputError.
   ScanViewU8 broken = small_scan().view();
   const std::vector<double> three_angles(3, 0.0);
@@ -153,16 +154,16 @@ TEST(Features, BadInputsAreInputErrors) {
 TEST(Features, EveryBackendGivesTheSameFeatures) {
   const ScanU8 scan = small_scan();
   FrameFeatures reference, other;
-  OdometryConfig scalar = fixed_config();
+  FeatureSettings scalar = fixed_settings();
   scalar.backend = "scalar";
   FeatureExtractor(scalar).extract(scan.view(), 1300, reference);
-  FeatureExtractor(fixed_config()).extract(scan.view(), 1300, other);
+  FeatureExtractor(fixed_settings()).extract(scan.view(), 1300, other);
   ASSERT_EQ(reference.points.size(), other.points.size());
   for (std::size_t i = 0; i < other.points.size(); ++i) {
     EXPECT_EQ(reference.points[i].x, other.points[i].x);
     EXPECT_EQ(reference.points[i].y, other.points[i].y);
   }
-  OdometryConfig unknown = fixed_config();
+  FeatureSettings unknown = fixed_settings();
   unknown.backend = "quantum";
   EXPECT_THROW(FeatureExtractor{unknown}, BackendError);
 }

@@ -10,17 +10,19 @@ namespace bfar::odometry {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
+// CFEAR's policy, the defaults: 1.5 m or 5 deg.
+constexpr KeyframeSettings kPolicy{.keyframe_distance_m = 1.5, .keyframe_angle_deg = 5.0};
 
 TEST(Keyframes, DueAfterDistanceOrAngle) {
   const io::Pose2 last{10.0, 5.0, 0.3};
   auto at = [&](double forward, double turn) { return last * io::Pose2{forward, 0.0, turn}; };
-  EXPECT_FALSE(keyframe_due(last, at(1.49, 0.0), 1.5, 5.0));
-  EXPECT_TRUE(keyframe_due(last, at(1.5, 0.0), 1.5, 5.0));
-  EXPECT_TRUE(keyframe_due(last, at(-1.6, 0.0), 1.5, 5.0));  // reversing counts
-  EXPECT_FALSE(keyframe_due(last, at(0.2, 4.9 * kDeg), 1.5, 5.0));
-  EXPECT_TRUE(keyframe_due(last, at(0.2, 5.01 * kDeg), 1.5, 5.0));
-  EXPECT_TRUE(keyframe_due(last, at(0.0, -6.0 * kDeg), 1.5, 5.0));
-  EXPECT_FALSE(keyframe_due(last, last, 1.5, 5.0));
+  EXPECT_FALSE(keyframe_due(last, at(1.49, 0.0), kPolicy));
+  EXPECT_TRUE(keyframe_due(last, at(1.5, 0.0), kPolicy));
+  EXPECT_TRUE(keyframe_due(last, at(-1.6, 0.0), kPolicy));  // reversing counts
+  EXPECT_FALSE(keyframe_due(last, at(0.2, 4.9 * kDeg), kPolicy));
+  EXPECT_TRUE(keyframe_due(last, at(0.2, 5.01 * kDeg), kPolicy));
+  EXPECT_TRUE(keyframe_due(last, at(0.0, -6.0 * kDeg), kPolicy));
+  EXPECT_FALSE(keyframe_due(last, last, kPolicy));
 }
 
 TEST(Keyframes, WindowKeepsTheLastSInWorldFrame) {

@@ -80,7 +80,7 @@ TEST(MotionCompensation, PutsARenderedSkewedScanBackOnItsWalls) {
   std::mt19937 rng(8);
   const ScanU8 scan = test::render(world, trajectory, 0.0, model, rng);
   const double stamp_s = 0.125;
-  FeatureExtractor extractor(preset("cfear3"));
+  FeatureExtractor extractor(preset("cfear3").features);
   FrameFeatures f;
   extractor.extract(scan.view(), static_cast<std::int64_t>(stamp_s * 1e6), f);
   ASSERT_TRUE(f.timed);

@@ -157,12 +157,12 @@ TEST_F(SyntheticSequence, EveryCostAndLossTracks) {
   EXPECT_LT(p2l.final_translation_percent, 3.5);
   EXPECT_EQ(p2l.degenerate, 0u);
   OdometryConfig p2d = preset("cfear3");
-  p2d.cost = CostKind::p2d;
+  p2d.registration.cost = CostKind::p2d;
   const Drift dist = run(p2d);
   EXPECT_LT(dist.final_translation_percent, 3.5);
   EXPECT_EQ(dist.degenerate, 0u);
   OdometryConfig cauchy = preset("cfear2");
-  cauchy.loss = LossKind::cauchy;
+  cauchy.registration.loss = LossKind::cauchy;
   const Drift c = run(cauchy);
   EXPECT_LT(c.final_translation_percent, 3.5);
   EXPECT_EQ(c.degenerate, 0u);
@@ -183,7 +183,7 @@ TEST_F(SyntheticSequence, DetectionAheadOnThreadsGivesIdenticalResults) {
     std::vector<std::thread> workers;
     for (int w = 0; w < threads; ++w) {
       workers.emplace_back([&, w] {
-        FeatureExtractor extractor(config);
+        FeatureExtractor extractor(config.features);
         for (std::size_t i = static_cast<std::size_t>(w); i < n; i += static_cast<std::size_t>(threads)) {
           extractor.extract(seq().scans[i].view(), seq().stamps[i], features[i]);
         }
@@ -300,7 +300,7 @@ TEST_F(SyntheticSequence, StampsMustIncreaseAndResetStartsOver) {
   EXPECT_EQ(b2.pose.yaw, b.pose.yaw);
   EXPECT_THROW(Odometry{[] {
                  OdometryConfig c;
-                 c.window_size = 0;
+                 c.keyframes.window_size = 0;
                  return c;
                }()},
                ConfigError);

@@ -19,11 +19,11 @@ std::vector<RadarPoint> wall_y10(double sigma, std::uint32_t seed) {
 
 TEST(SurfacePoints, AWallGivesNormalsTowardsTheSensorOnePerCell) {
   const auto points = wall_y10(0.03, 1);
-  SurfaceParams params;  // r = 3, f = 1, at least 6 points
-  params.intensity_weighting = false;
+  SurfaceSettings settings;  // r = 3, f = 1, at least 6 points
+  settings.intensity_weighting = false;
   SurfaceExtractor extractor;
   std::vector<SurfacePoint> out;
-  extractor.extract(points, params, out);
+  extractor.extract(points, settings, out);
   // One surface point per occupied 3 m cell: x in [-20, 20] and y = 10 lie
   // in cells ix = -7 .. 6 and iy = 3 (a few noisy points may reach iy = 2).
   std::set<std::pair<int, int>> cells;
@@ -43,9 +43,9 @@ TEST(SurfacePoints, AWallGivesNormalsTowardsTheSensorOnePerCell) {
     EXPECT_NEAR(sp.covariance(1, 1), 0.03 * 0.03, 0.5 * 0.03 * 0.03);
   }
   // Denser sampling grid (f = 2): about twice as many.
-  params.resample_factor = 2.0;
+  settings.resample_factor = 2.0;
   std::vector<SurfacePoint> dense;
-  extractor.extract(points, params, dense);
+  extractor.extract(points, settings, dense);
   EXPECT_GE(dense.size(), 2 * out.size() - 3);
 }
 
@@ -53,22 +53,22 @@ TEST(SurfacePoints, IllConditionedAndSparseNeighbourhoodsAreRejected) {
   SurfaceExtractor extractor;
   std::vector<SurfacePoint> out;
   // A perfect line: lambda_min = 0, the covariance cannot be inverted.
-  extractor.extract(wall_y10(0.0, 2), SurfaceParams{}, out);
+  extractor.extract(wall_y10(0.0, 2), SurfaceSettings{}, out);
   EXPECT_TRUE(out.empty());
   // All points in one spot: lambda_max = 0.
   std::vector<RadarPoint> spot(20, RadarPoint{5.0, 5.0, 80.0f, 0});
-  extractor.extract(spot, SurfaceParams{}, out);
+  extractor.extract(spot, SurfaceSettings{}, out);
   EXPECT_TRUE(out.empty());
-  // Five points only (fewer than min_points = 6).
+  // Five points only (fewer than min_points_per_cell = 6).
   std::vector<RadarPoint> few;
   for (int i = 0; i < 5; ++i) few.push_back({1.0 + 0.1 * i, 2.0 + 0.05 * i * i, 80.0f, 0});
-  extractor.extract(few, SurfaceParams{}, out);
+  extractor.extract(few, SurfaceSettings{}, out);
   EXPECT_TRUE(out.empty());
-  SurfaceParams five;
-  five.min_points = 5;
+  SurfaceSettings five;
+  five.min_points_per_cell = 5;
   extractor.extract(few, five, out);
   EXPECT_EQ(out.size(), 1u);
-  extractor.extract({}, SurfaceParams{}, out);
+  extractor.extract({}, SurfaceSettings{}, out);
   EXPECT_TRUE(out.empty());
 }
 
@@ -81,14 +81,14 @@ TEST(SurfacePoints, IntensityWeightsTheMeanAndCovariance) {
   }
   SurfaceExtractor extractor;
   std::vector<SurfacePoint> out;
-  SurfaceParams params;
-  params.intensity_weighting = false;
-  extractor.extract(points, params, out);
+  SurfaceSettings settings;
+  settings.intensity_weighting = false;
+  extractor.extract(points, settings, out);
   ASSERT_EQ(out.size(), 1u);
   EXPECT_NEAR(out[0].mean.y(), 10.1, 1e-12);
   EXPECT_NEAR(out[0].covariance(1, 1), 0.01, 1e-12);  // +-0.1 m
-  params.intensity_weighting = true;
-  extractor.extract(points, params, out);
+  settings.intensity_weighting = true;
+  extractor.extract(points, settings, out);
   ASSERT_EQ(out.size(), 1u);
   EXPECT_NEAR(out[0].mean.y(), 10.15, 1e-12);              // (30*10 + 90*10.2) / 120
   EXPECT_NEAR(out[0].covariance(1, 1), 0.0075, 1e-12);     // 0.25*0.75*0.2^2
@@ -99,7 +99,7 @@ TEST(SurfacePoints, TransformedMovesEverythingConsistently) {
   const auto points = wall_y10(0.03, 4);
   SurfaceExtractor extractor;
   std::vector<SurfacePoint> out;
-  extractor.extract(points, SurfaceParams{}, out);
+  extractor.extract(points, SurfaceSettings{}, out);
   ASSERT_FALSE(out.empty());
   const io::Pose2 pose{3.0, -2.0, 1.2};
   const SurfacePoint moved = transformed(out[0], pose);
