@@ -5,6 +5,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
 bfar_library(odometry SOURCES
   config.cpp
+  cost_model.cpp
   costs.cpp
   features.cpp
   keyframes.cpp

@@ -4,10 +4,12 @@
 #include <ceres/solver.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
-#include "bfar/odometry/costs.hpp"
+#include "bfar/odometry/cost_model.hpp"
 #include "bfar/odometry/robust_loss.hpp"
 
 namespace bfar::odometry {
@@ -44,6 +46,38 @@ bool finite3(const double* x) noexcept {
   return std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2]);
 }
 
+ceres::Solver::Options solver_options(const RegistrationSettings& s) {
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.max_num_iterations = s.max_iterations;
+  options.num_threads = 1;
+  options.logging_type = ceres::SILENT;
+  options.minimizer_progress_to_stdout = false;
+  options.function_tolerance = s.solver_function_tolerance;
+  return options;
+}
+
+ceres::Problem::Options problem_options() {
+  ceres::Problem::Options options;
+  // The costs and losses belong to the pools of the Workspace.
+  options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  options.disable_all_safety_checks = true;
+  return options;
+}
+
+// Round 0 associates within the coarse gate (when it is wider).
+bool coarse_round(int round, const RegistrationSettings& s) noexcept {
+  return round == 0 && s.coarse_association_factor > 1.0;
+}
+
+// Step 3's stopping rule: a fine round that barely moved the pose.
+bool settled(const double* before, const double* x, const RegistrationSettings& s) noexcept {
+  const double moved = std::hypot(x[0] - before[0], x[1] - before[1]);
+  const double turned = std::abs(io::wrap_angle(x[2] - before[2]));
+  return moved < s.round_tolerance_m && turned < s.round_tolerance_rad;
+}
+
 }  // namespace
 
 std::string_view to_string(RegistrationStatus status) noexcept {
@@ -64,14 +98,26 @@ double residual_weight(ResidualWeighting weighting, const SurfacePoint& source_w
   return weight_of(weighting, source_world.normal, source_world, target);
 }
 
-struct Registration::Pools {
-  std::vector<std::unique_ptr<PointToLineCost>> p2l;
-  std::vector<std::unique_ptr<PointToPointCost>> p2p;
-  std::vector<std::unique_ptr<PointToDistributionCost>> p2d;
+// What the steps keep from round to round and scan to scan. Members are
+// destroyed in reverse order: the problem before the costs and losses it
+// points to.
+struct Registration::Workspace {
+  std::array<std::unique_ptr<CostModel>, 3> models;  ///< by CostKind, made on first use
+  CostModel* model = nullptr;                        ///< that of the current align()
   std::vector<std::unique_ptr<WeightedLoss>> losses;
+  ceres::Solver::Options solver;
+  /// The current round's (made by build(); after align() returns it still
+  /// points to that call's pose, and is only ever rebuilt).
+  std::optional<ceres::Problem> problem;
+
+  CostModel& model_of(CostKind kind) {
+    auto& slot = models[static_cast<std::size_t>(kind)];
+    if (!slot) slot = make_cost_model(kind);
+    return *slot;
+  }
 };
 
-Registration::Registration() : pools_(std::make_unique<Pools>()) {}
+Registration::Registration() : workspace_(std::make_unique<Workspace>()) {}
 Registration::~Registration() = default;
 Registration::Registration(Registration&&) noexcept = default;
 Registration& Registration::operator=(Registration&&) noexcept = default;
@@ -122,6 +168,59 @@ void Registration::associate(std::span<const SurfacePoint> source, const Keyfram
   }
 }
 
+void Registration::build(std::span<const SurfacePoint> source, const KeyframeWindow& window,
+                         const RegistrationSettings& settings, double* x) {
+  Workspace& ws = *workspace_;
+  // A weighted or robust loss only where it changes something (w = 1 and
+  // rho(s) = s is the plain squared norm).
+  const bool needs_loss =
+      settings.loss != LossKind::none || settings.weighting != ResidualWeighting::uniform;
+  ceres::Problem& problem = ws.problem.emplace(problem_options());
+  problem.AddParameterBlock(x, 3);
+  for (std::size_t m = 0; m < matches_.size(); ++m) {
+    const Correspondence& match = matches_[m];
+    ceres::LossFunction* loss = nullptr;
+    if (needs_loss) {
+      WeightedLoss& l = pooled(ws.losses, m);
+      l.set(settings.loss, settings.loss_scale, match.weight);
+      loss = &l;
+    }
+    ceres::CostFunction* cost =
+        ws.model->cost(m, source[match.source], window[match.keyframe].points[match.target]);
+    problem.AddResidualBlock(cost, loss, x);
+  }
+}
+
+Registration::SolveEnd Registration::solve(int round, double* x, RegistrationResult& result) {
+  Workspace& ws = *workspace_;
+  ceres::Solver::Summary summary;
+  ceres::Solve(ws.solver, &*ws.problem, &summary);  // updates x, the problem's block
+  result.iterations += summary.num_successful_steps + summary.num_unsuccessful_steps;
+  if (round == 0) result.initial_cost = summary.initial_cost;
+  result.final_cost = summary.final_cost;
+  if (summary.termination_type == ceres::FAILURE) {
+    result.status = RegistrationStatus::solver_failed;
+    return SolveEnd::failed;
+  }
+  if (!finite3(x) || !std::isfinite(summary.final_cost)) {
+    result.status = RegistrationStatus::non_finite;
+    return SolveEnd::failed;
+  }
+  return summary.termination_type == ceres::CONVERGENCE ? SolveEnd::converged : SolveEnd::stopped;
+}
+
+// Inliers: final residuals inside the loss's quadratic region.
+std::size_t Registration::count_inliers(const double* x,
+                                        const RegistrationSettings& settings) const {
+  const CostModel& model = *workspace_->model;
+  const double limit2 = settings.loss_scale * settings.loss_scale;
+  std::size_t inliers = 0;
+  for (std::size_t m = 0; m < matches_.size(); ++m) {
+    if (settings.loss == LossKind::none || model.squared_norm(m, x) <= limit2) ++inliers;
+  }
+  return inliers;
+}
+
 RegistrationResult Registration::align(std::span<const SurfacePoint> source,
                                        const KeyframeWindow& window, const io::Pose2& guess,
                                        const RegistrationSettings& settings) {
@@ -136,31 +235,15 @@ RegistrationResult Registration::align(std::span<const SurfacePoint> source,
     result.status = RegistrationStatus::too_few_surface_points;
     return result;
   }
-
-  ceres::Solver::Options options;
-  options.linear_solver_type = ceres::DENSE_QR;
-  options.max_num_iterations = settings.max_iterations;
-  options.num_threads = 1;
-  options.logging_type = ceres::SILENT;
-  options.minimizer_progress_to_stdout = false;
-  options.function_tolerance = settings.solver_function_tolerance;
-
-  ceres::Problem::Options problem_options;
-  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  problem_options.disable_all_safety_checks = true;
+  workspace_->model = &workspace_->model_of(settings.cost);
+  workspace_->solver = solver_options(settings);
 
   double x[3] = {guess.x, guess.y, guess.yaw};
-  bool settled = false;
-  ceres::TerminationType last = ceres::NO_CONVERGENCE;
-  Pools& pools = *pools_;
-  const bool needs_loss =
-      settings.loss != LossKind::none || settings.weighting != ResidualWeighting::uniform;
-
+  bool converged = false;
   for (int round = 0; round < settings.max_rounds; ++round) {
-    const bool coarse = round == 0 && settings.coarse_association_factor > 1.0;
-    const double gate = settings.association_distance_m *
-                        (coarse ? settings.coarse_association_factor : 1.0);
+    const bool coarse = coarse_round(round, settings);
+    const double gate =
+        settings.association_distance_m * (coarse ? settings.coarse_association_factor : 1.0);
     const double before[3] = {x[0], x[1], x[2]};
     associate(source, window, {x[0], x[1], x[2]}, gate, settings);
     result.rounds = round + 1;
@@ -169,96 +252,24 @@ RegistrationResult Registration::align(std::span<const SurfacePoint> source,
       result.status = RegistrationStatus::too_few_correspondences;
       return result;
     }
-
-    ceres::Problem problem(problem_options);
-    problem.AddParameterBlock(x, 3);
-    for (std::size_t m = 0; m < matches_.size(); ++m) {
-      const Correspondence& match = matches_[m];
-      const SurfacePoint& src = source[match.source];
-      const SurfacePoint& tgt = window[match.keyframe].points[match.target];
-      ceres::LossFunction* loss = nullptr;
-      if (needs_loss) {
-        WeightedLoss& l = pooled(pools.losses, m);
-        l.set(settings.loss, settings.loss_scale, match.weight);
-        loss = &l;
-      }
-      ceres::CostFunction* cost = nullptr;
-      switch (settings.cost) {
-        case CostKind::p2l: {
-          auto& f = pooled(pools.p2l, m);
-          f.set(src.mean, tgt.mean, tgt.normal);
-          cost = &f;
-          break;
-        }
-        case CostKind::p2p: {
-          auto& f = pooled(pools.p2p, m);
-          f.set(src.mean, tgt.mean);
-          cost = &f;
-          break;
-        }
-        case CostKind::p2d: {
-          auto& f = pooled(pools.p2d, m);
-          f.set(src.mean, tgt.mean, tgt.sqrt_info);
-          cost = &f;
-          break;
-        }
-      }
-      problem.AddResidualBlock(cost, loss, x);
-    }
-
-    ceres::Solver::Summary summary;
-    ceres::Solve(options, &problem, &summary);
-    result.iterations += summary.num_successful_steps + summary.num_unsuccessful_steps;
-    if (round == 0) result.initial_cost = summary.initial_cost;
-    result.final_cost = summary.final_cost;
-    if (summary.termination_type == ceres::FAILURE) {
-      result.status = RegistrationStatus::solver_failed;
-      return result;
-    }
-    if (!finite3(x) || !std::isfinite(summary.final_cost)) {
-      result.status = RegistrationStatus::non_finite;
-      return result;
-    }
-    last = summary.termination_type;
-    const double moved = std::hypot(x[0] - before[0], x[1] - before[1]);
-    const double turned = std::abs(io::wrap_angle(x[2] - before[2]));
-    if (!coarse && moved < settings.round_tolerance_m && turned < settings.round_tolerance_rad) {
-      settled = true;
+    build(source, window, settings, x);
+    const SolveEnd end = solve(round, x, result);
+    if (end == SolveEnd::failed) return result;
+    converged = end == SolveEnd::converged;  // Ceres' verdict on the last round
+    if (!coarse && settled(before, x, settings)) {
+      converged = true;
       break;
     }
   }
 
-  result.converged = settled || last == ceres::CONVERGENCE;
-  if (!result.converged) {
+  result.converged = converged;
+  if (!converged) {
     result.status = RegistrationStatus::not_converged;
     return result;
   }
   result.status = RegistrationStatus::converged;
   result.pose = {x[0], x[1], io::wrap_angle(x[2])};
-
-  // Inliers: final residuals inside the loss's quadratic region.
-  const double* parameters[] = {x};
-  double residual[2] = {0.0, 0.0};
-  for (std::size_t m = 0; m < matches_.size(); ++m) {
-    double norm2 = 0.0;
-    switch (settings.cost) {
-      case CostKind::p2l:
-        pools.p2l[m]->Evaluate(parameters, residual, nullptr);
-        norm2 = residual[0] * residual[0];
-        break;
-      case CostKind::p2p:
-        pools.p2p[m]->Evaluate(parameters, residual, nullptr);
-        norm2 = residual[0] * residual[0] + residual[1] * residual[1];
-        break;
-      case CostKind::p2d:
-        pools.p2d[m]->Evaluate(parameters, residual, nullptr);
-        norm2 = residual[0] * residual[0] + residual[1] * residual[1];
-        break;
-    }
-    if (settings.loss == LossKind::none || norm2 <= settings.loss_scale * settings.loss_scale) {
-      ++result.inliers;
-    }
-  }
+  result.inliers = count_inliers(x, settings);
   return result;
 }
 

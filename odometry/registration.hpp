@@ -1,23 +1,30 @@
 // One-to-many registration of a scan's surface points against the keyframe
 // window with Ceres (CFEAR §III-D, DESIGN.md §5).
 //
-// Round k (k = 0 .. max_rounds-1), from the current estimate T = T_{world<-scan}:
-//  1. Associate: every source surface point i, moved by T (mean R mu_i + t,
+// Round k (k = 0 .. max_rounds-1), from the current estimate T = T_{world<-scan},
+// in four steps:
+//  1. associate: every source surface point i, moved by T (mean R mu_i + t,
 //     normal R n_i), is matched in EVERY keyframe of the window to the
 //     nearest target j with |R mu_i + t - q_j| <= D and R n_i . n_j >=
 //     cos(normal gate); D = association_distance_m, times
 //     coarse_association_factor in round 0 (coarse to fine).
-//  2. Solve: min_T sum_ij w_ij rho(|r_ij(T)|^2) with the configured cost
-//     (costs.hpp), loss and residual weights w_ij (config.hpp), a few
-//     Levenberg-Marquardt iterations (DENSE_QR, one thread: deterministic;
-//     stopping when the cost changes by less than solver_function_tolerance).
-//  3. Stop when a fine round (one with D unscaled) moved T by less than
-//     round_tolerance_m and round_tolerance_rad: the associations are a
-//     fixed point.
+//  2. build: the Ceres problem of min_T sum_ij w_ij rho(|r_ij(T)|^2), one
+//     residual block per correspondence in association order, with the
+//     configured cost (its CostModel, cost_model.hpp), loss and residual
+//     weights w_ij (config.hpp).
+//  3. solve: a few Levenberg-Marquardt iterations (DENSE_QR, one thread:
+//     deterministic; stopping when the cost changes by less than
+//     solver_function_tolerance). Stop when a fine round (one with D
+//     unscaled) moved T by less than round_tolerance_m and
+//     round_tolerance_rad: the associations are a fixed point.
+//  4. evaluate (after the last round): the inliers of the final association.
 // The result has converged when the rounds settled as in 3, or when Ceres
 // reported CONVERGENCE in the last round. Otherwise, or with fewer than
 // min_correspondences in any round, a Ceres failure, or a non-finite pose,
 // `converged` is false, `status` says why, and `pose` is the initial guess.
+// Only build knows how residuals are grouped into blocks, so a faster
+// registration (one block per keyframe or over all correspondences, a
+// problem reused across rounds) replaces that step alone.
 //
 // Diagnostics: rounds and total Ceres iterations, correspondences of the
 // final association, inliers among them (final residual norm <=
@@ -96,12 +103,21 @@ class Registration {
   std::span<const Correspondence> correspondences() const noexcept;
 
  private:
-  struct Pools;
+  struct Workspace;
+  // The steps of one round (see the file comment).
   void associate(std::span<const SurfacePoint> source, const KeyframeWindow& window,
                  const io::Pose2& pose, double gate, const RegistrationSettings& settings);
+  void build(std::span<const SurfacePoint> source, const KeyframeWindow& window,
+             const RegistrationSettings& settings, double* x);
+  /// How solve() ended a round: Ceres failed (FAILURE, or a non-finite
+  /// pose or cost; result.status says which), reported CONVERGENCE, or
+  /// stopped otherwise (iteration limit).
+  enum class SolveEnd { failed, converged, stopped };
+  SolveEnd solve(int round, double* x, RegistrationResult& result);
+  std::size_t count_inliers(const double* x, const RegistrationSettings& settings) const;
 
   std::vector<Correspondence> matches_;
-  std::unique_ptr<Pools> pools_;
+  std::unique_ptr<Workspace> workspace_;
 };
 
 }  // namespace bfar::odometry
