@@ -1,23 +1,30 @@
 // One-to-many registration of a scan's surface points against the keyframe
 // window with Ceres (CFEAR §III-D, DESIGN.md §5).
 //
-// Round k (k = 0 .. max_rounds-1), from the current estimate T = T_{world<-scan}:
-//  1. Associate: every source surface point i, moved by T (mean R mu_i + t,
+// Round k (k = 0 .. max_rounds-1), from the current estimate T = T_{world<-scan},
+// in four steps:
+//  1. associate: every source surface point i, moved by T (mean R mu_i + t,
 //     normal R n_i), is matched in EVERY keyframe of the window to the
 //     nearest target j with |R mu_i + t - q_j| <= D and R n_i . n_j >=
 //     cos(normal gate); D = association_distance_m, times
 //     coarse_association_factor in round 0 (coarse to fine).
-//  2. Solve: min_T sum_ij w_ij rho(|r_ij(T)|^2) with the configured cost
-//     (costs.hpp), loss and residual weights w_ij (config.hpp), a few
-//     Levenberg-Marquardt iterations (DENSE_QR, one thread: deterministic;
-//     stopping when the cost changes by less than function_tolerance).
-//  3. Stop when a fine round (one with D unscaled) moved T by less than
-//     round_tolerance_m and round_tolerance_rad: the associations are a
-//     fixed point.
+//  2. build: the Ceres problem of min_T sum_ij w_ij rho(|r_ij(T)|^2), one
+//     residual block per correspondence in association order, with the
+//     configured cost (its CostModel, cost_model.hpp), loss and residual
+//     weights w_ij (config.hpp).
+//  3. solve: a few Levenberg-Marquardt iterations (DENSE_QR, one thread:
+//     deterministic; stopping when the cost changes by less than
+//     solver_function_tolerance). Stop when a fine round (one with D
+//     unscaled) moved T by less than round_tolerance_m and
+//     round_tolerance_rad: the associations are a fixed point.
+//  4. evaluate (after the last round): the inliers of the final association.
 // The result has converged when the rounds settled as in 3, or when Ceres
 // reported CONVERGENCE in the last round. Otherwise, or with fewer than
 // min_correspondences in any round, a Ceres failure, or a non-finite pose,
 // `converged` is false, `status` says why, and `pose` is the initial guess.
+// Only build knows how residuals are grouped into blocks, so a faster
+// registration (one block per keyframe or over all correspondences, a
+// problem reused across rounds) replaces that step alone.
 //
 // Diagnostics: rounds and total Ceres iterations, correspondences of the
 // final association, inliers among them (final residual norm <=
@@ -56,25 +63,6 @@ enum class RegistrationStatus {
 
 std::string_view to_string(RegistrationStatus status) noexcept;
 
-struct RegistrationParams {
-  CostKind cost = CostKind::p2p;
-  LossKind loss = LossKind::huber;
-  double loss_scale = 0.1;
-  ResidualWeighting weighting = ResidualWeighting::combined;
-  double association_distance_m = 3.0;
-  double coarse_association_factor = 2.0;
-  double normal_angle_gate_deg = 30.0;
-  int max_rounds = 4;
-  int max_iterations = 10;
-  double function_tolerance = 1e-4;
-  double round_tolerance_m = 5e-3;
-  double round_tolerance_rad = 5e-4;
-  int min_surface_points = 10;
-  int min_correspondences = 10;
-
-  static RegistrationParams from(const OdometryConfig& config) noexcept;
-};
-
 struct RegistrationResult {
   io::Pose2 pose;  ///< T_{world<-scan}; the guess unless converged
   bool converged = false;
@@ -109,18 +97,27 @@ class Registration {
 
   /// Registers `source` (scan frame) against `window` from `guess`.
   RegistrationResult align(std::span<const SurfacePoint> source, const KeyframeWindow& window,
-                           const io::Pose2& guess, const RegistrationParams& params);
+                           const io::Pose2& guess, const RegistrationSettings& settings);
 
   /// The associations of the last round of the last align().
   std::span<const Correspondence> correspondences() const noexcept;
 
  private:
-  struct Pools;
+  struct Workspace;
+  // The steps of one round (see the file comment).
   void associate(std::span<const SurfacePoint> source, const KeyframeWindow& window,
-                 const io::Pose2& pose, double gate, const RegistrationParams& params);
+                 const io::Pose2& pose, double gate, const RegistrationSettings& settings);
+  void build(std::span<const SurfacePoint> source, const KeyframeWindow& window,
+             const RegistrationSettings& settings, double* x);
+  /// How solve() ended a round: Ceres failed (FAILURE, or a non-finite
+  /// pose or cost; result.status says which), reported CONVERGENCE, or
+  /// stopped otherwise (iteration limit).
+  enum class SolveEnd { failed, converged, stopped };
+  SolveEnd solve(int round, double* x, RegistrationResult& result);
+  std::size_t count_inliers(const double* x, const RegistrationSettings& settings) const;
 
   std::vector<Correspondence> matches_;
-  std::unique_ptr<Pools> pools_;
+  std::unique_ptr<Workspace> workspace_;
 };
 
 }  // namespace bfar::odometry
