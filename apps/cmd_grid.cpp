@@ -4,7 +4,7 @@
 //
 // Jobs (one per (a, b, sequence), each single-threaded) run on --threads
 // oneTBB workers, or, when mpirun / srun started the process, on every MPI
-// rank (eval/grid_mpi.hpp; --threads is then ignored: start one rank per
+// rank (eval/grid/mpi.hpp; --threads is then ignored: start one rank per
 // core). Results go to OUT/grid.csv one row per finished job, rewritten
 // atomically, so an interrupted grid resumes where it stopped (rows of
 // another configuration are refused; --restart discards them). At the end
@@ -35,11 +35,11 @@
 #include "bfar/apps/experiments_lists.hpp"
 #include "bfar/apps/progress.hpp"
 #include "bfar/core/threads.hpp"
-#include "bfar/eval/grid_job.hpp"
-#include "bfar/eval/grid_mpi.hpp"
-#include "bfar/eval/grid_runner.hpp"
-#include "bfar/eval/grid_store.hpp"
-#include "bfar/eval/grid_summary.hpp"
+#include "bfar/eval/grid/job.hpp"
+#include "bfar/eval/grid/mpi.hpp"
+#include "bfar/eval/grid/runner.hpp"
+#include "bfar/eval/grid/store.hpp"
+#include "bfar/eval/grid/summary.hpp"
 #include "bfar/io/atomic_file.hpp"
 #include "bfar/io/sequence.hpp"
 #include "bfar/core/error.hpp"

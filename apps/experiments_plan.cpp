@@ -12,7 +12,7 @@
 #include "bfar/apps/odometry_benchmark.hpp"
 #include "bfar/apps/progress.hpp"
 #include "bfar/core/threads.hpp"
-#include "bfar/eval/grid_store.hpp"
+#include "bfar/eval/grid/store.hpp"
 #include "bfar/core/error.hpp"
 #include "bfar/core/threshold_math.hpp"
 #include "bfar/sim/scenario.hpp"

@@ -13,7 +13,7 @@
 //     is exact for exponential speckle (a = scale_for_pfa_ub).
 //   * k-strongest, the preset's CFEAR filter (cfear3: k = 40, z_min = 60).
 // Every run is single-threaded; runs go in parallel on `threads` oneTBB
-// workers over scans decoded once per sequence (eval/grid_scans.hpp).
+// workers over scans decoded once per sequence (eval/grid/scans.hpp).
 // Results do not depend on the thread count.
 //
 // Default sizes (measured on the 2-core development machine, see README):
@@ -34,9 +34,9 @@
 #include <vector>
 
 #include "bfar/eval/evaluation.hpp"
-#include "bfar/eval/grid_job.hpp"
-#include "bfar/eval/grid_runner.hpp"
-#include "bfar/eval/grid_scans.hpp"
+#include "bfar/eval/grid/job.hpp"
+#include "bfar/eval/grid/runner.hpp"
+#include "bfar/eval/grid/scans.hpp"
 #include "bfar/io/sequence.hpp"
 #include "bfar/core/detector_config.hpp"
 #include "bfar/odometry/config.hpp"

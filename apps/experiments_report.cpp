@@ -9,7 +9,7 @@
 #include <sstream>
 #include <vector>
 
-#include "bfar/eval/grid_summary.hpp"
+#include "bfar/eval/grid/summary.hpp"
 #include "bfar/eval/plot.hpp"
 #include "bfar/io/atomic_file.hpp"
 #include "bfar/core/error.hpp"

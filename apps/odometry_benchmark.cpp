@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "bfar/apps/progress.hpp"
-#include "bfar/eval/grid_spec.hpp"
+#include "bfar/eval/grid/spec.hpp"
 #include "bfar/core/error.hpp"
 #include "bfar/core/threshold_math.hpp"
 #include "bfar/sim/sequence_writer.hpp"

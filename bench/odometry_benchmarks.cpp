@@ -28,7 +28,7 @@
 #include <string>
 #include <vector>
 
-#include "bfar/eval/grid_spec.hpp"
+#include "bfar/eval/grid/spec.hpp"
 #include "bfar/odometry/config.hpp"
 #include "bfar/odometry/odometry.hpp"
 #include "bfar/sim/simulator.hpp"

@@ -16,7 +16,9 @@ endfunction()
 # bfar_library(<folder> SOURCES ... [PUBLIC_HEADERS ...] [DEPS ...] [PRIVATE_DEPS ...]):
 # the static library bfar_<folder>, exported as bfar::<folder>, built as C++20
 # for its consumers too, with only the listed PUBLIC_HEADERS installed as
-# include/bfar/<folder>/*.hpp (internal headers stay in the source tree).
+# include/bfar/<folder>/*.hpp (internal headers stay in the source tree). A
+# header in a subfolder ("grid/spec.hpp") keeps it: include/bfar/<folder>/grid/,
+# the path it is included by in the build tree too.
 function(bfar_library folder)
   cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_HEADERS;DEPS;PRIVATE_DEPS" ${ARGN})
   set(target bfar_${folder})
@@ -29,7 +31,8 @@ function(bfar_library folder)
   target_link_libraries(${target} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   bfar_target_defaults(${target})
   install(TARGETS ${target} EXPORT bfarTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-  if(ARG_PUBLIC_HEADERS)
-    install(FILES ${ARG_PUBLIC_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/bfar/${folder})
-  endif()
+  foreach(header ${ARG_PUBLIC_HEADERS})
+    get_filename_component(subfolder ${header} DIRECTORY)
+    install(FILES ${header} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/bfar/${folder}/${subfolder})
+  endforeach()
 endfunction()

@@ -40,7 +40,7 @@ add_custom_command(
   COMMENT "Embedding the plotting script"
   VERBATIM)
 
-# MPI for `mpirun bfar grid` (grid_mpi.hpp): AUTO builds it when
+# MPI for `mpirun bfar grid` (grid/mpi.hpp): AUTO builds it when
 # find_package(MPI) finds a C++ MPI (Debian: libopenmpi-dev openmpi-bin), ON
 # requires it, OFF leaves it out (run_grid_mpi then throws). Only the C API
 # is used, so the deprecated MPI C++ bindings are skipped.
@@ -66,15 +66,15 @@ bfar_library(eval SOURCES
   ate.cpp
   evaluation.cpp
   evaluation_json.cpp
-  grid_fingerprint.cpp
-  grid_job.cpp
-  grid_mpi.cpp
-  grid_row.cpp
-  grid_runner.cpp
-  grid_scans.cpp
-  grid_spec.cpp
-  grid_store.cpp
-  grid_summary.cpp
+  grid/fingerprint.cpp
+  grid/job.cpp
+  grid/mpi.cpp
+  grid/row.cpp
+  grid/runner.cpp
+  grid/scans.cpp
+  grid/spec.cpp
+  grid/store.cpp
+  grid/summary.cpp
   kitti_drift.cpp
   plot.cpp
   plot_process.cpp
@@ -89,14 +89,14 @@ bfar_library(eval SOURCES
   ate.hpp
   evaluation.hpp
   evaluation_json.hpp
-  grid_job.hpp
-  grid_mpi.hpp
-  grid_row.hpp
-  grid_runner.hpp
-  grid_scans.hpp
-  grid_spec.hpp
-  grid_store.hpp
-  grid_summary.hpp
+  grid/job.hpp
+  grid/mpi.hpp
+  grid/row.hpp
+  grid/runner.hpp
+  grid/scans.hpp
+  grid/spec.hpp
+  grid/store.hpp
+  grid/summary.hpp
   kitti_drift.hpp
   plot.hpp
   rpe.hpp
@@ -109,7 +109,7 @@ set_source_files_properties(plot_process.cpp PROPERTIES
   COMPILE_DEFINITIONS "BFAR_PLOT_PYTHON=\"${bfar_plot_python}\"")
 if(BFAR_HAVE_MPI)
   target_link_libraries(bfar_eval PRIVATE MPI::MPI_CXX)
-  set_source_files_properties(grid_mpi.cpp PROPERTIES COMPILE_DEFINITIONS "BFAR_HAVE_MPI=1")
+  set_source_files_properties(grid/mpi.cpp PROPERTIES COMPILE_DEFINITIONS "BFAR_HAVE_MPI=1")
 else()
-  set_source_files_properties(grid_mpi.cpp PROPERTIES COMPILE_DEFINITIONS "BFAR_HAVE_MPI=0")
+  set_source_files_properties(grid/mpi.cpp PROPERTIES COMPILE_DEFINITIONS "BFAR_HAVE_MPI=0")
 endif()

@@ -6,8 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "bfar/eval/grid_row.hpp"
-#include "bfar/eval/grid_store.hpp"
+#include "bfar/eval/grid/row.hpp"
+#include "bfar/eval/grid/store.hpp"
 #include "grid_test_support.hpp"
 
 namespace bfar::eval {

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "bfar/eval/grid_row.hpp"
-#include "bfar/eval/grid_store.hpp"
+#include "bfar/eval/grid/row.hpp"
+#include "bfar/eval/grid/store.hpp"
 #include "grid_test_support.hpp"
 
 namespace bfar::eval {

@@ -8,10 +8,10 @@
 #include <memory>
 #include <stdexcept>
 
-#include "bfar/eval/grid_fingerprint.hpp"
-#include "bfar/eval/grid_runner.hpp"
-#include "bfar/eval/grid_store.hpp"
-#include "bfar/eval/grid_summary.hpp"
+#include "bfar/eval/grid/fingerprint.hpp"
+#include "bfar/eval/grid/runner.hpp"
+#include "bfar/eval/grid/store.hpp"
+#include "bfar/eval/grid/summary.hpp"
 #include "bfar/eval/sequence_run.hpp"
 #include "bfar/core/error.hpp"
 #include "grid_test_support.hpp"

@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <string>
 
-#include "bfar/eval/grid_row.hpp"
-#include "bfar/eval/grid_spec.hpp"
-#include "bfar/eval/grid_store.hpp"
+#include "bfar/eval/grid/row.hpp"
+#include "bfar/eval/grid/spec.hpp"
+#include "bfar/eval/grid/store.hpp"
 #include "bfar/core/error.hpp"
 #include "grid_test_support.hpp"
 

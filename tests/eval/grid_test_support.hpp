@@ -18,8 +18,8 @@
 #include <vector>
 
 #include "../apps/cli_runner.hpp"
-#include "bfar/eval/grid_job.hpp"
-#include "bfar/eval/grid_spec.hpp"
+#include "bfar/eval/grid/job.hpp"
+#include "bfar/eval/grid/spec.hpp"
 #include "bfar/io/sequence.hpp"
 #include "bfar/core/error.hpp"
 #include "bfar/odometry/config.hpp"

@@ -9,7 +9,7 @@ if(BFAR_BUILD_APPS)
   target_compile_definitions(eval_cli_tests PRIVATE BFAR_EXE="$<TARGET_FILE:bfar>")
   add_dependencies(eval_cli_tests bfar)
 endif()
-# The grid search (grid_*.hpp): spec, rows, store, jobs against one-off
+# The grid search (eval/grid/): spec, rows, store, jobs against one-off
 # runs, resume, aggregation, heat map. Short simulated sequences.
 bfar_test(grid_tests
   SOURCES eval/grid_spec_test.cpp eval/grid_run_test.cpp

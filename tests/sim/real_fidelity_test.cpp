@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "bfar/eval/grid_spec.hpp"
+#include "bfar/eval/grid/spec.hpp"
 #include "bfar/io/oxford_png.hpp"
 #include "bfar/detector/detector.hpp"
 #include "bfar/core/threshold_math.hpp"

@@ -2,7 +2,7 @@
 // sequence, each one odometry run (eval::run_sequence) and its evaluation.
 //
 //   bfar::eval::GridSetup setup;
-//   setup.spec = spec;                                   // grid_spec.hpp
+//   setup.spec = spec;                                   // spec.hpp
 //   setup.sequences.push_back({&sequence, bfar::odometry::preset("cfear3")});
 //   setup.evaluation.drift.lengths_m = {100, 200, 400};
 //   const bfar::eval::Grid grid(std::move(setup));
@@ -10,15 +10,15 @@
 //
 // Jobs: job j is cell j / S on sequence j % S (S = sequences): the cells in
 // grid_points() order, sequences inner. A job runs single-threaded, so jobs
-// are what runs in parallel (grid_runner.hpp, grid_mpi.hpp). On a sequence
+// are what runs in parallel (runner.hpp, mpi.hpp). On a sequence
 // whose decoded scans fit scan_cache_bytes, a job runs the odometry
 // (FeatureExtractor then Odometry, scan by scan, exactly as run_sequence
 // does with threads = 1) over the scans decoded once for all its jobs
-// (grid_scans.hpp); otherwise it is run_sequence with threads = 1 (its scans
+// (scans.hpp); otherwise it is run_sequence with threads = 1 (its scans
 // decoded on one helper thread). Both give the same numbers as a one-off
 // run_sequence of the same options (tested), whatever the thread, process or
 // order a job runs in, because the odometry is deterministic.
-// A job's key is (a, b, sequence name); its fingerprint (grid_fingerprint.hpp)
+// A job's key is (a, b, sequence name); its fingerprint (fingerprint.hpp)
 // covers the rest of its configuration.
 //
 // Errors: the constructor throws ConfigError for an invalid spec (field of
@@ -39,9 +39,9 @@
 #include <vector>
 
 #include "bfar/eval/evaluation.hpp"
-#include "bfar/eval/grid_row.hpp"
-#include "bfar/eval/grid_scans.hpp"
-#include "bfar/eval/grid_spec.hpp"
+#include "bfar/eval/grid/row.hpp"
+#include "bfar/eval/grid/scans.hpp"
+#include "bfar/eval/grid/spec.hpp"
 #include "bfar/eval/sequence_run.hpp"
 #include "bfar/io/sequence.hpp"
 #include "bfar/odometry/config.hpp"
@@ -65,7 +65,7 @@ struct GridSetup {
   EvaluationConfig evaluation;
   /// Use only the first `frames` scans of each sequence (all: nullopt).
   std::optional<std::size_t> frames;
-  /// Decoded scans kept in memory for the jobs (grid_scans.hpp), sequence by
+  /// Decoded scans kept in memory for the jobs (scans.hpp), sequence by
   /// sequence in setup order while they fit: each cached sequence is decoded
   /// once per process instead of once per job. 0 = stream every job from the
   /// files through run_sequence. Results are the same either way.

@@ -1,4 +1,4 @@
-#include "bfar/eval/grid_fingerprint.hpp"
+#include "bfar/eval/grid/fingerprint.hpp"
 
 #include <cstdint>
 #include <sstream>

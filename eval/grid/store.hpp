@@ -1,7 +1,7 @@
-// The grid's result file: one CSV row per finished job (grid_row.hpp),
+// The grid's result file: one CSV row per finished job (row.hpp),
 // rewritten atomically after every job, so a grid killed at any moment —
 // kill -9 included — leaves a valid file holding every job finished so far,
-// and the next run resumes from it (grid_runner.hpp: plan_grid).
+// and the next run resumes from it (runner.hpp: plan_grid).
 //
 //   bfar::eval::GridStore store("out/grid.csv");   // reads it if it exists
 //   if (auto row = store.find(key)) ...            // a finished job
@@ -30,7 +30,7 @@
 #include <optional>
 #include <vector>
 
-#include "bfar/eval/grid_row.hpp"
+#include "bfar/eval/grid/row.hpp"
 
 namespace bfar::eval {
 

@@ -1,4 +1,4 @@
-#include "bfar/eval/grid_scans.hpp"
+#include "bfar/eval/grid/scans.hpp"
 
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/task_arena.h>

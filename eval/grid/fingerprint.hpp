@@ -18,7 +18,7 @@
 //     in place with other content and the same stamps is not detected.
 // fingerprint_of hashes it with 64-bit FNV-1a into 16 lower-case hex digits.
 // A new field added to OdometryConfig or DetectorConfig must be added to
-// fingerprint_text (grid_fingerprint.cpp) too.
+// fingerprint_text (fingerprint.cpp) too.
 //
 // Pure functions, thread-safe; they allocate the returned strings.
 #pragma once

@@ -1,4 +1,4 @@
-#include "bfar/eval/grid_spec.hpp"
+#include "bfar/eval/grid/spec.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "bfar/eval/grid_mpi.hpp"
+#include "bfar/eval/grid/mpi.hpp"
 
 #include <cstdlib>
 
@@ -16,7 +16,7 @@
 #include <thread>
 #include <vector>
 
-#include "bfar/eval/grid_fingerprint.hpp"
+#include "bfar/eval/grid/fingerprint.hpp"
 #endif
 
 namespace bfar::eval {

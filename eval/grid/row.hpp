@@ -1,12 +1,12 @@
 // One finished grid job — an (a, b) cell on one training sequence — as a
-// value and as a line of the grid's CSV file (grid_store.hpp).
+// value and as a line of the grid's CSV file (store.hpp).
 //
 // CSV columns (header row kGridCsvHeader, comma-separated, no quoting):
 //   a, b            the cell (a = the scale on the mean the detector used)
 //   pfa_ub          the Pfa_ub it came from; empty for a grid given by a
 //   sequence        the training sequence's folder name
 //   fingerprint     16 hex digits: everything else that affects the result
-//                   (grid_fingerprint.hpp)
+//                   (fingerprint.hpp)
 //   trans_err_pct, rot_err_deg_per_100m   KITTI drift over all pairs
 //   ate_m, ate_unaligned_m                ATE RMSE, aligned / not
 //   frames, degenerate                    scans run, scans whose pose is a prediction

@@ -23,9 +23,9 @@
 #include <string>
 #include <vector>
 
-#include "bfar/eval/grid_job.hpp"
-#include "bfar/eval/grid_runner.hpp"
-#include "bfar/eval/grid_spec.hpp"
+#include "bfar/eval/grid/job.hpp"
+#include "bfar/eval/grid/runner.hpp"
+#include "bfar/eval/grid/spec.hpp"
 
 namespace bfar::eval {
 

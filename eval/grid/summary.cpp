@@ -1,4 +1,4 @@
-#include "bfar/eval/grid_summary.hpp"
+#include "bfar/eval/grid/summary.hpp"
 
 #include <algorithm>
 #include <cmath>

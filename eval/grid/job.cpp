@@ -1,10 +1,10 @@
-#include "bfar/eval/grid_job.hpp"
+#include "bfar/eval/grid/job.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 
-#include "bfar/eval/grid_fingerprint.hpp"
+#include "bfar/eval/grid/fingerprint.hpp"
 #include "bfar/core/error.hpp"
 #include "bfar/odometry/features.hpp"
 #include "bfar/odometry/odometry.hpp"

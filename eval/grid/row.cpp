@@ -1,4 +1,4 @@
-#include "bfar/eval/grid_row.hpp"
+#include "bfar/eval/grid/row.hpp"
 
 #include <charconv>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "bfar/eval/grid_runner.hpp"
+#include "bfar/eval/grid/runner.hpp"
 
 #include <oneapi/tbb/info.h>
 #include <oneapi/tbb/task_arena.h>

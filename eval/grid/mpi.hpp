@@ -1,5 +1,5 @@
 // Running a grid on a cluster through MPI (OpenMPI, MPICH, ...): the same
-// jobs as grid_runner.hpp spread over the ranks dynamically, with rank 0
+// jobs as runner.hpp spread over the ranks dynamically, with rank 0
 // gathering the results and writing the result file.
 //
 //   if (bfar::eval::launched_by_mpi()) {               // under mpirun / srun
@@ -18,7 +18,7 @@
 //     computes too (with -np N there are N workers);
 //   * ranks 1.. loop: send a request (carrying the previous job's result),
 //     receive a job index, run it; index -1 means stop.
-//   * a result travels as its CSV line (grid_row.hpp: exact round-trip
+//   * a result travels as its CSV line (row.hpp: exact round-trip
 //     numbers), so rows gathered by rank 0 are bit-identical to the rows a
 //     threaded run computes; rank 0 checks that each has the key and
 //     fingerprint of the job it handed out, and puts it into the store at once
@@ -40,8 +40,8 @@
 
 #include <filesystem>
 
-#include "bfar/eval/grid_job.hpp"
-#include "bfar/eval/grid_runner.hpp"
+#include "bfar/eval/grid/job.hpp"
+#include "bfar/eval/grid/runner.hpp"
 
 namespace bfar::eval {
 

@@ -1,4 +1,4 @@
-#include "bfar/eval/grid_store.hpp"
+#include "bfar/eval/grid/store.hpp"
 
 #include <string>
 #include <string_view>

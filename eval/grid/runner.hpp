@@ -41,8 +41,8 @@
 #include <optional>
 #include <vector>
 
-#include "bfar/eval/grid_job.hpp"
-#include "bfar/eval/grid_store.hpp"
+#include "bfar/eval/grid/job.hpp"
+#include "bfar/eval/grid/store.hpp"
 
 namespace bfar::eval {
 
