@@ -20,10 +20,11 @@ add_executable(bfar
   experiments_lists.cpp
   experiments_plan.cpp
   experiments_report.cpp
-  odometry_benchmark.cpp
   odometry_outputs.cpp
+  odometry_preset.cpp
   progress.cpp
-  scan_picture.cpp)
+  scan_picture.cpp
+  simulated_sequences.cpp)
 target_link_libraries(bfar PRIVATE bfar::bench bfar::eval bfar::odometry bfar::sim bfar::io bfar::detector CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(bfar PRIVATE ${BFAR_INCLUDE_ROOT})
 target_compile_definitions(bfar PRIVATE BFAR_VERSION="${PROJECT_VERSION}")

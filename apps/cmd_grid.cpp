@@ -30,7 +30,7 @@
 #include <vector>
 
 #include "bfar/apps/commands.hpp"
-#include "bfar/apps/odometry_benchmark.hpp"
+#include "bfar/apps/odometry_preset.hpp"
 #include "bfar/apps/detector_options.hpp"
 #include "bfar/apps/experiments_lists.hpp"
 #include "bfar/apps/progress.hpp"

@@ -1,6 +1,8 @@
 // bfar odometry [PATH...]: CFEAR-style radar odometry on dataset sequences,
 // evaluated against their ground truth; with no PATH, the built-in benchmark
-// (odometry_benchmark.hpp): simulated sequences, several detectors, one table.
+// (eval/benchmark_protocol.hpp: learn BFAR's (a, b) on the first simulated
+// sequence, simulated_sequences.hpp, evaluate on all): several detectors, one
+// table.
 //
 // Runs: one per (sequence, detector). Several runs go in parallel on
 // --threads workers (each run single-threaded); a single run uses the
@@ -13,25 +15,25 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
-#include <limits>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <oneapi/tbb/parallel_for.h>
-#include <oneapi/tbb/task_arena.h>
 #include <optional>
 #include <sstream>
 #include <string>
-#include <tuple>
 #include <vector>
 
 #include "bfar/apps/commands.hpp"
 #include "bfar/apps/detector_options.hpp"
-#include "bfar/apps/odometry_benchmark.hpp"
+#include "bfar/apps/odometry_preset.hpp"
+#include "bfar/apps/simulated_sequences.hpp"
 #include "bfar/apps/odometry_outputs.hpp"
 #include "bfar/apps/progress.hpp"
 #include "bfar/core/threads.hpp"
+#include "bfar/eval/benchmark_detectors.hpp"
+#include "bfar/eval/benchmark_protocol.hpp"
 #include "bfar/eval/evaluation_json.hpp"
+#include "bfar/eval/run_batch.hpp"
 #include "bfar/eval/sequence_run.hpp"
 #include "bfar/io/sequence.hpp"
 #include "bfar/core/error.hpp"
@@ -40,6 +42,9 @@
 
 namespace bfar::cli {
 namespace {
+
+using eval::kstrongest_of;
+using eval::NamedDetector;
 
 struct OdometryCommand {
   std::vector<std::string> paths;
@@ -90,33 +95,23 @@ eval::EvaluationConfig evaluation_config(const OdometryCommand& cmd) {
 // Runs every run in `runs` (in parallel across runs when there are several).
 void execute(std::vector<Run*>& runs, const OdometryCommand& cmd,
              const eval::EvaluationConfig& evaluation, Progress& progress) {
-  const int threads = resolve_thread_count(cmd.threads);
-  const auto one = [&](Run& run, std::size_t inner_threads) {
-    eval::RunOptions options;
+  std::vector<eval::BatchRun> batch(runs.size());
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const Run& run = *runs[i];
+    eval::RunOptions& options = batch[i].options;
+    batch[i].sequence = run.sequence;
     options.odometry = run.config;
-    options.threads = inner_threads;
     options.skip_bad = cmd.skip_bad;
     if (cmd.frames) options.end = std::min(*cmd.frames, run.sequence->size());
     options.evaluation = evaluation;
     options.progress = [&](std::size_t, std::size_t) { progress.advance(); };
-    run.result = eval::run_sequence(*run.sequence, options);
-  };
-  if (runs.size() == 1) {
-    one(*runs[0], static_cast<std::size_t>(threads));
-    return;
   }
-  tbb::task_arena arena(threads);
-  arena.execute([&] {
-    tbb::parallel_for(std::size_t{0}, runs.size(), [&](std::size_t i) { one(*runs[i], 1); });
-  });
+  eval::run_batch(batch, cmd.threads);
+  for (std::size_t i = 0; i < runs.size(); ++i) runs[i]->result = std::move(batch[i].result);
 }
 
 std::size_t frames_of(const Run& run, const OdometryCommand& cmd) {
   return cmd.frames ? std::min(*cmd.frames, run.sequence->size()) : run.sequence->size();
-}
-
-double metric_or_inf(const std::optional<double>& v) {
-  return v ? *v : std::numeric_limits<double>::infinity();
 }
 
 std::optional<double> trans_of(const Run& r) {
@@ -308,6 +303,67 @@ void run_datasets(const OdometryCommand& cmd, const CLI::App& sub) {
   if (!cmd.out.empty()) std::cout << "outputs in " << cmd.out << "\n";
 }
 
+// A finished protocol run as the table, the JSON and the outputs take it.
+Run run_of(eval::DetectorRun&& r) {
+  Run run;
+  run.sequence_name = std::move(r.sequence);
+  run.detector = std::move(r.detector);
+  run.result = std::move(r.result);
+  return run;
+}
+
+// The protocol's result as printed: per sequence bfar-paper, bfar-best, then
+// the other fixed detectors; and the sweep bfar-best was chosen from.
+struct BenchmarkTable {
+  std::vector<Run> rows;
+  std::vector<Run> sweep;
+  std::string learned;          ///< the sweep detector's own name
+  eval::NamedDetector best;     ///< as named in the rows
+  std::string trained_on;
+};
+
+BenchmarkTable table_of(eval::BenchmarkResult&& result, std::size_t fixed,
+                        const std::string& trained_on) {
+  BenchmarkTable t;
+  t.learned = result.sweep[result.best].detector.name;
+  t.best = result.learned.front().detector;
+  t.trained_on = trained_on;
+  for (std::size_t s = 0; s < result.fixed.size(); ++s) {
+    t.rows.push_back(run_of(std::move(result.fixed[s][0])));  // bfar-paper
+    t.rows.push_back(run_of(std::move(result.learned[s])));
+    for (std::size_t d = 1; d < fixed; ++d) t.rows.push_back(run_of(std::move(result.fixed[s][d])));
+  }
+  for (auto& r : result.sweep) t.sweep.push_back(run_of(std::move(r)));
+  return t;
+}
+
+void print_benchmark_json(const BenchmarkTable& t, const std::vector<const Run*>& table,
+                          const std::vector<DetectorSummary>& summary) {
+  nlohmann::json j = {{"runs", nlohmann::json::array()}, {"summary", nlohmann::json::array()}};
+  for (const Run* r : table) j["runs"].push_back(run_json(*r));
+  for (const auto& s : summary)
+    j["summary"].push_back({{"detector", s.name},
+                            {"trans_err_pct", number_or_null(s.trans)},
+                            {"rot_err_deg_per_100m", number_or_null(s.rot)},
+                            {"ate_m", number_or_null(s.ate)},
+                            {"hz", s.hz},
+                            {"sequences", s.sequences}});
+  nlohmann::json sweep_json = nlohmann::json::array();
+  for (const Run& r : t.sweep)
+    sweep_json.push_back({{"detector", r.detector.name},
+                          {"a", r.detector.config.scale},
+                          {"b", r.detector.config.offset},
+                          {"trans_err_pct", number_or_null(trans_of(r))},
+                          {"rot_err_deg_per_100m", number_or_null(rot_of(r))},
+                          {"ate_m", number_or_null(ate_of(r))}});
+  j["sweep"] = {{"learned_on", t.trained_on},
+                {"best", t.learned},
+                {"a", t.best.config.scale},
+                {"b", t.best.config.offset},
+                {"runs", sweep_json}};
+  std::cout << j.dump(2) << "\n";
+}
+
 void run_benchmark(const OdometryCommand& cmd) {
   const eval::EvaluationConfig evaluation = evaluation_config(cmd);
   std::vector<sim::Scenario> scenarios;
@@ -321,107 +377,36 @@ void run_benchmark(const OdometryCommand& cmd) {
   if (scenarios.empty()) throw ConfigError("--scenarios", "", "needs at least one scenario");
   const auto cache = benchmark_cache_dir();
   std::vector<std::unique_ptr<io::Sequence>> sequences;
-  for (auto s : scenarios)
+  std::vector<eval::BenchmarkSequence> named;
+  for (auto s : scenarios) {
     sequences.push_back(std::make_unique<io::Sequence>(
         io::Sequence::open(benchmark_sequence(cache, s, cmd.threads, cmd.json || cmd.quiet))));
-
-  const odometry::OdometryConfig base = [&] {
-    auto c = odometry_preset_for(cmd.preset, io::DatasetFormat::oxford);
-    c.backend = cmd.backend;
-    return c;
-  }();
-  const auto make_run = [&](std::size_t s, const NamedDetector& d) {
-    Run r;
-    r.sequence = sequences[s].get();
-    r.sequence_name = std::string(sim::scenario_name(scenarios[s]));
-    r.detector = d;
-    r.config = base;
-    r.config.detector = d.config;
-    odometry::validate(r.config);
-    return r;
-  };
-  // Phase 1: the fixed detectors on every sequence, and the sweep on the
-  // training sequence (the first scenario). Phase 2: the sweep's best on the
-  // other sequences.
-  std::vector<Run> runs;
-  const std::vector<NamedDetector> fixed = {paper_bfar(), kstrongest_of(base.detector),
-                                            cfar_at(1e-2), cfar_at(1e-4)};
-  const std::vector<NamedDetector> sweep = bfar_sweep();
-  runs.reserve(sequences.size() * (fixed.size() + 1) + sweep.size());
-  for (std::size_t s = 0; s < sequences.size(); ++s)
-    for (const auto& d : fixed) runs.push_back(make_run(s, d));
-  const std::size_t sweep_begin = runs.size();
-  for (const auto& d : sweep) runs.push_back(make_run(0, d));
-  const std::size_t sweep_end = runs.size();
-
-  std::size_t total = 0;
-  for (const auto& r : runs) total += frames_of(r, cmd);
-  for (std::size_t s = 1; s < sequences.size(); ++s) total += frames_of(runs[s * fixed.size()], cmd);
-  Progress progress("odometry benchmark", total, !cmd.json && !cmd.quiet);
-  std::vector<Run*> phase1;
-  for (auto& r : runs) phase1.push_back(&r);
-  execute(phase1, cmd, evaluation, progress);
-
-  // bfar-best: the smallest training drift, then rotation drift, then ATE
-  // (a sequence shorter than the shortest drift segment only has ATE).
-  std::size_t best = sweep_begin;
-  for (std::size_t i = sweep_begin; i < sweep_end; ++i) {
-    const auto key = [&](std::size_t k) {
-      return std::tuple(metric_or_inf(trans_of(runs[k])), metric_or_inf(rot_of(runs[k])),
-                        metric_or_inf(ate_of(runs[k])));
-    };
-    if (key(i) < key(best)) best = i;
+    named.push_back({std::string(sim::scenario_name(s)), sequences.back().get()});
   }
-  NamedDetector best_detector = runs[best].detector;
-  const std::string learned = best_detector.name;
-  best_detector.name = "bfar-best";
-  best_detector.description += " (learned on " + runs[best].sequence_name + ")";
-  std::vector<Run> best_runs;
-  best_runs.reserve(sequences.size());
-  {
-    Run on_training = runs[best];
-    on_training.detector = best_detector;
-    best_runs.push_back(std::move(on_training));
-  }
-  for (std::size_t s = 1; s < sequences.size(); ++s) best_runs.push_back(make_run(s, best_detector));
-  std::vector<Run*> phase2;
-  for (std::size_t i = 1; i < best_runs.size(); ++i) phase2.push_back(&best_runs[i]);
-  if (!phase2.empty()) execute(phase2, cmd, evaluation, progress);
+
+  eval::BenchmarkConfig config;
+  config.odometry = odometry_preset_for(cmd.preset, io::DatasetFormat::oxford);
+  config.odometry.backend = cmd.backend;
+  config.fixed = {eval::paper_bfar(), eval::kstrongest_of(config.odometry.detector),
+                  eval::cfar_at(1e-2), eval::cfar_at(1e-4)};
+  config.sweep = eval::bfar_sweep();
+  config.frames = cmd.frames;
+  config.skip_bad = cmd.skip_bad;
+  config.evaluation = evaluation;
+  config.threads = cmd.threads;
+  Progress progress("odometry benchmark", eval::benchmark_scans(named, config),
+                    !cmd.json && !cmd.quiet);
+  config.on_scan = [&] { progress.advance(); };
+  const BenchmarkTable t =
+      table_of(eval::run_benchmark(named, config), config.fixed.size(), named.front().name);
   progress.finish();
 
-  // The table: per sequence, the detectors in a fixed order.
   std::vector<const Run*> table;
-  for (std::size_t s = 0; s < sequences.size(); ++s) {
-    table.push_back(&runs[s * fixed.size()]);  // bfar-paper
-    table.push_back(&best_runs[s]);
-    for (std::size_t d = 1; d < fixed.size(); ++d) table.push_back(&runs[s * fixed.size() + d]);
-  }
+  for (const Run& r : t.rows) table.push_back(&r);
   write_outputs(table, cmd, true);
   const auto summary = summarize(table);
   if (cmd.json) {
-    nlohmann::json j = {{"runs", nlohmann::json::array()}, {"summary", nlohmann::json::array()}};
-    for (const Run* r : table) j["runs"].push_back(run_json(*r));
-    for (const auto& s : summary)
-      j["summary"].push_back({{"detector", s.name},
-                              {"trans_err_pct", number_or_null(s.trans)},
-                              {"rot_err_deg_per_100m", number_or_null(s.rot)},
-                              {"ate_m", number_or_null(s.ate)},
-                              {"hz", s.hz},
-                              {"sequences", s.sequences}});
-    nlohmann::json sweep_json = nlohmann::json::array();
-    for (std::size_t i = sweep_begin; i < sweep_end; ++i)
-      sweep_json.push_back({{"detector", runs[i].detector.name},
-                            {"a", runs[i].detector.config.scale},
-                            {"b", runs[i].detector.config.offset},
-                            {"trans_err_pct", number_or_null(trans_of(runs[i]))},
-                            {"rot_err_deg_per_100m", number_or_null(rot_of(runs[i]))},
-                            {"ate_m", number_or_null(ate_of(runs[i]))}});
-    j["sweep"] = {{"learned_on", runs[best].sequence_name},
-                  {"best", learned},
-                  {"a", best_detector.config.scale},
-                  {"b", best_detector.config.offset},
-                  {"runs", sweep_json}};
-    std::cout << j.dump(2) << "\n";
+    print_benchmark_json(t, table, summary);
     return;
   }
   std::cout << "bfar odometry benchmark: preset " << cmd.preset << ", " << sequences.size()
@@ -432,10 +417,10 @@ void run_benchmark(const OdometryCommand& cmd) {
   print_table(table, std::cout);
   std::cout << "\nmean of sequences:\n";
   print_summary(summary, std::cout);
-  std::cout << "\nbfar-best = " << learned << " (a = " << best_detector.config.scale
-            << ", b = " << best_detector.config.offset << "), the smallest drift of "
-            << sweep.size() << " (a, b) on " << runs[best].sequence_name << " only\n";
-  for (const auto& d : fixed) std::cout << "  " << d.name << ": " << d.description << "\n";
+  std::cout << "\nbfar-best = " << t.learned << " (a = " << t.best.config.scale
+            << ", b = " << t.best.config.offset << "), the smallest drift of "
+            << t.sweep.size() << " (a, b) on " << t.trained_on << " only\n";
+  for (const auto& d : config.fixed) std::cout << "  " << d.name << ": " << d.description << "\n";
   if (!cmd.out.empty()) std::cout << "outputs in " << cmd.out << "\n";
 }
 

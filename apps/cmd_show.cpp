@@ -24,7 +24,7 @@
 
 #include "bfar/apps/commands.hpp"
 #include "bfar/apps/detector_options.hpp"
-#include "bfar/apps/odometry_benchmark.hpp"
+#include "bfar/apps/odometry_preset.hpp"
 #include "bfar/apps/scan_picture.hpp"
 #include "bfar/io/any_scan.hpp"
 #include "bfar/io/sequence.hpp"

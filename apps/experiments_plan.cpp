@@ -9,7 +9,8 @@
 #include <exception>
 #include <mutex>
 
-#include "bfar/apps/odometry_benchmark.hpp"
+#include "bfar/apps/odometry_preset.hpp"
+#include "bfar/apps/simulated_sequences.hpp"
 #include "bfar/apps/progress.hpp"
 #include "bfar/core/threads.hpp"
 #include "bfar/eval/grid/store.hpp"

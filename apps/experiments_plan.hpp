@@ -1,6 +1,6 @@
 // `bfar experiments`: what is run, and running it.
 //
-// On each sequence (the built-in simulated ones, odometry_benchmark.hpp, or
+// On each sequence (the built-in simulated ones, simulated_sequences.hpp, or
 // dataset folders given with --sequences), the first `frames` scans, with the
 // odometry preset (cfear3) and three detector families:
 //   * BFAR over the paper's grid (paper §IV): CA over 10 training + 2 guard

@@ -64,6 +64,8 @@ message(STATUS "bfar: MPI for bfar grid ${BFAR_HAVE_MPI}")
 bfar_library(eval SOURCES
   association.cpp
   ate.cpp
+  benchmark_detectors.cpp
+  benchmark_protocol.cpp
   evaluation.cpp
   evaluation_json.cpp
   grid/fingerprint.cpp
@@ -79,6 +81,7 @@ bfar_library(eval SOURCES
   plot.cpp
   plot_process.cpp
   rpe.cpp
+  run_batch.cpp
   se2_conversions.cpp
   sequence_run.cpp
   trajectory.cpp
@@ -87,6 +90,8 @@ bfar_library(eval SOURCES
   PUBLIC_HEADERS
   association.hpp
   ate.hpp
+  benchmark_detectors.hpp
+  benchmark_protocol.hpp
   evaluation.hpp
   evaluation_json.hpp
   grid/job.hpp
@@ -100,6 +105,7 @@ bfar_library(eval SOURCES
   kitti_drift.hpp
   plot.hpp
   rpe.hpp
+  run_batch.hpp
   sequence_run.hpp
   trajectory.hpp
   trajectory_io.hpp

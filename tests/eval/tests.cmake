@@ -14,6 +14,10 @@ endif()
 bfar_test(grid_tests
   SOURCES eval/grid_spec_test.cpp eval/grid_run_test.cpp
   DEPS bfar::eval bfar::sim)
+# The benchmark protocol of `bfar odometry` (benchmark_protocol.hpp) against
+# one-off runs, on two short simulated sequences.
+bfar_test(benchmark_protocol_tests SOURCES eval/benchmark_protocol_test.cpp
+  DEPS bfar::eval bfar::sim)
 if(BFAR_BUILD_APPS)
   # `bfar grid` and `bfar experiments` against the built binary (separate
   # binaries: each stays under ~20 s).
