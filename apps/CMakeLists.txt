@@ -17,9 +17,14 @@ add_executable(bfar
   cmd_simulate.cpp
   demo_scan.cpp
   detector_options.cpp
+  experiments_analysis.cpp
+  experiments_csv.cpp
+  experiments_figures.cpp
   experiments_lists.cpp
+  experiments_markdown.cpp
   experiments_plan.cpp
   experiments_report.cpp
+  experiments_text.cpp
   odometry_outputs.cpp
   odometry_preset.cpp
   progress.cpp

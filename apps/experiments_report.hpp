@@ -1,5 +1,6 @@
 // `bfar experiments`: the outputs — CSV tables, figures (matplotlib through
-// eval/plot.hpp) and a Markdown report — from the finished runs.
+// eval/plot.hpp) and a Markdown report — from the finished runs: the numbers
+// from experiments_analysis.hpp, rendered by experiments_render.hpp.
 //
 // In OUT (every file written atomically):
 //   grid.csv                    the BFAR grid, one row per (a, b, sequence) job
