@@ -4,7 +4,8 @@
 // dataset folders given with --sequences), the first `frames` scans, with the
 // odometry preset (cfear3) and three detector families:
 //   * BFAR over the paper's grid (paper §IV): CA over 10 training + 2 guard
-//     cells per side (N = 20 in all) on the raw counts, a = 0, 0.1, 0.25,
+//     cells per side (N = 20 in all) in the amplitude domain (the paper's
+//     window, eval::GridSpec::paper_window), a = 0, 0.1, 0.25,
 //     0.5, 1, 2, 3 on the window mean, b = 5, 10, 15, 20, 30, 40, 50, 60;
 //     Pfa_ub shown in the paper's convention (1 + a)^-20 (README). Run as an
 //     eval::Grid into OUT/grid.csv, so an interrupted run resumes.
