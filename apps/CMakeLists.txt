@@ -17,13 +17,19 @@ add_executable(bfar
   cmd_simulate.cpp
   demo_scan.cpp
   detector_options.cpp
+  experiments_analysis.cpp
+  experiments_csv.cpp
+  experiments_figures.cpp
   experiments_lists.cpp
+  experiments_markdown.cpp
   experiments_plan.cpp
   experiments_report.cpp
-  odometry_benchmark.cpp
+  experiments_text.cpp
   odometry_outputs.cpp
+  odometry_preset.cpp
   progress.cpp
-  scan_picture.cpp)
+  scan_picture.cpp
+  simulated_sequences.cpp)
 target_link_libraries(bfar PRIVATE bfar::bench bfar::eval bfar::odometry bfar::sim bfar::io bfar::detector CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(bfar PRIVATE ${BFAR_INCLUDE_ROOT})
 target_compile_definitions(bfar PRIVATE BFAR_VERSION="${PROJECT_VERSION}")

@@ -9,10 +9,11 @@
 #include <exception>
 #include <mutex>
 
-#include "bfar/apps/odometry_benchmark.hpp"
+#include "bfar/apps/odometry_preset.hpp"
+#include "bfar/apps/simulated_sequences.hpp"
 #include "bfar/apps/progress.hpp"
 #include "bfar/core/threads.hpp"
-#include "bfar/eval/grid_store.hpp"
+#include "bfar/eval/grid/store.hpp"
 #include "bfar/core/error.hpp"
 #include "bfar/core/threshold_math.hpp"
 #include "bfar/sim/scenario.hpp"

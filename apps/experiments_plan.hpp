@@ -1,10 +1,11 @@
 // `bfar experiments`: what is run, and running it.
 //
-// On each sequence (the built-in simulated ones, odometry_benchmark.hpp, or
+// On each sequence (the built-in simulated ones, simulated_sequences.hpp, or
 // dataset folders given with --sequences), the first `frames` scans, with the
 // odometry preset (cfear3) and three detector families:
 //   * BFAR over the paper's grid (paper §IV): CA over 10 training + 2 guard
-//     cells per side (N = 20 in all) on the raw counts, a = 0, 0.1, 0.25,
+//     cells per side (N = 20 in all) in the amplitude domain (the paper's
+//     window, eval::GridSpec::paper_window), a = 0, 0.1, 0.25,
 //     0.5, 1, 2, 3 on the window mean, b = 5, 10, 15, 20, 30, 40, 50, 60;
 //     Pfa_ub shown in the paper's convention (1 + a)^-20 (README). Run as an
 //     eval::Grid into OUT/grid.csv, so an interrupted run resumes.
@@ -13,7 +14,7 @@
 //     is exact for exponential speckle (a = scale_for_pfa_ub).
 //   * k-strongest, the preset's CFEAR filter (cfear3: k = 40, z_min = 60).
 // Every run is single-threaded; runs go in parallel on `threads` oneTBB
-// workers over scans decoded once per sequence (eval/grid_scans.hpp).
+// workers over scans decoded once per sequence (eval/grid/scans.hpp).
 // Results do not depend on the thread count.
 //
 // Default sizes (measured on the 2-core development machine, see README):
@@ -34,9 +35,9 @@
 #include <vector>
 
 #include "bfar/eval/evaluation.hpp"
-#include "bfar/eval/grid_job.hpp"
-#include "bfar/eval/grid_runner.hpp"
-#include "bfar/eval/grid_scans.hpp"
+#include "bfar/eval/grid/job.hpp"
+#include "bfar/eval/grid/runner.hpp"
+#include "bfar/eval/grid/scans.hpp"
 #include "bfar/io/sequence.hpp"
 #include "bfar/core/detector_config.hpp"
 #include "bfar/odometry/config.hpp"

@@ -17,7 +17,9 @@ endfunction()
 #              [PRIVATE_DEPS ...]):
 # the static library bfar_<folder>, exported as bfar::<folder>, built as C++20
 # for its consumers too, with only the listed PUBLIC_HEADERS installed as
-# include/bfar/<folder>/*.hpp (internal headers stay in the source tree).
+# include/bfar/<folder>/*.hpp (internal headers stay in the source tree). A
+# header in a subfolder ("grid/spec.hpp") keeps it: include/bfar/<folder>/grid/,
+# the path it is included by in the build tree too.
 # INTERNAL: a library of the project's own programs (the CLI's benchmark
 # cases), neither installed nor exported.
 function(bfar_library folder)
@@ -35,7 +37,8 @@ function(bfar_library folder)
     return()
   endif()
   install(TARGETS ${target} EXPORT bfarTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-  if(ARG_PUBLIC_HEADERS)
-    install(FILES ${ARG_PUBLIC_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/bfar/${folder})
-  endif()
+  foreach(header ${ARG_PUBLIC_HEADERS})
+    get_filename_component(subfolder ${header} DIRECTORY)
+    install(FILES ${header} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/bfar/${folder}/${subfolder})
+  endforeach()
 endfunction()
