@@ -2,12 +2,14 @@
 # detector configuration and its exact threshold math, detections, the Kernel
 # and Backend interfaces the backends implement, and the thread-count rule.
 # reference_rows.hpp (the scalar oracle's row arithmetic, shared by every
-# backend) is internal and not installed.
+# backend) and estimator_tables.hpp (the per-window-size estimators and uint8
+# lookup tables every backend builds) are internal and not installed.
 find_package(TBB REQUIRED)
 bfar_library(core SOURCES
   detections.cpp
   detector_config.cpp
   domain.cpp
+  estimator_tables.cpp
   scan.cpp
   threads.cpp
   threshold_math.cpp

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bfar/core/backend.hpp"
+#include "bfar/core/estimator_tables.hpp"
 #include "bfar/core/reference_rows.hpp"
 #include "bfar/cpu/cpu_backends.hpp"
 
@@ -18,15 +19,8 @@ using reference::RowU8;
 
 class ScalarKernel final : public Kernel {
  public:
-  explicit ScalarKernel(const DetectorConfig& config) : c_(config) {
-    // OS ranks and TM trims depend only on how many training cells exist.
-    if (c_.uses_estimator())
-      for (int n = 0; n <= c_.full_window_cells(); ++n) {
-        const int left = std::min(n, c_.train);
-        estimators_.push_back(n == 0 ? Estimator{c_.estimator}
-                                     : estimator_at(c_, WindowCells{left, n - left}));
-      }
-  }
+  explicit ScalarKernel(const DetectorConfig& config)
+      : c_(config), estimators_(reference::estimators_by_cells(config)) {}
 
   void run(const ScanViewU8& scan, const OutputRequest& request, Detections& out) override {
     RowU8 row(domain_table(c_.domain), prefix_);

@@ -3,8 +3,9 @@
 // cells, and this file does everything else with the reference arithmetic
 // of core/reference_rows.hpp, so uint8 masks are bit-identical to the
 // scalar oracle:
-//   * lookup tables (limit[x], q[x]) built by evaluating the reference
-//     threshold expression, which is monotone in the window statistic;
+//   * lookup tables (limit[x], q[x]) from core/estimator_tables.hpp, built
+//     by evaluating the reference threshold expression, which is monotone in
+//     the window statistic;
 //   * cells whose window is truncated (the range ends) and the vector tails;
 //   * TM, and everything when the threshold or noise maps are requested.
 #include <algorithm>
@@ -15,6 +16,7 @@
 
 #include "bfar/cpu/row_ops.hpp"
 #include "bfar/cpu/cpu_backends.hpp"
+#include "bfar/core/estimator_tables.hpp"
 #include "bfar/core/reference_rows.hpp"
 
 namespace bfar::cpu {
@@ -23,7 +25,6 @@ namespace {
 using reference::RowF32;
 using reference::RowU8;
 using reference::RowU8Direct;
-using reference::count_below;
 
 // How a uint8 scan's full-window cells are evaluated.
 enum class U8Path { limit16, limit64, rank8, reference, level, kstrongest };
@@ -31,13 +32,10 @@ enum class U8Path { limit16, limit64, rank8, reference, level, kstrongest };
 class SimdKernel final : public Kernel {
  public:
   SimdKernel(const DetectorConfig& config, const RowOps& ops)
-      : c_(config), ops_(ops), table_(domain_table(config.domain)) {
-    if (c_.uses_estimator())
-      for (int n = 0; n <= c_.full_window_cells(); ++n) {
-        const int left = std::min(n, c_.train);
-        estimators_.push_back(n == 0 ? Estimator{c_.estimator}
-                                     : estimator_at(c_, WindowCells{left, n - left}));
-      }
+      : c_(config),
+        ops_(ops),
+        table_(domain_table(config.domain)),
+        estimators_(reference::estimators_by_cells(config)) {
     choose_u8_path();
   }
 
@@ -94,44 +92,39 @@ class SimdKernel final : public Kernel {
             : c_.estimator == EstimatorKind::so ? WindowStat::min_side
                                                 : WindowStat::sum;
     const double factor = reference::mean_factor(table_, static_cast<std::size_t>(cells_in_mean_));
-    const auto threshold = [&](auto u) {
-      return reference::threshold_of(c_, static_cast<double>(u) * factor);
-    };
     switch (u8_path_) {
       case U8Path::limit16: {
-        const std::uint32_t u_max = 255u * static_cast<std::uint32_t>(cells_in_mean_);
-        for (int x = 0; x < 256; ++x)
-          limit16_[x] = static_cast<std::uint16_t>(count_below(u_max, table_.value[x], threshold));
+        // Raw domain: fixed[x] = x, so the uint16 sums of the row ops are the exact sums.
+        const auto limits = reference::mean_limits(c_, table_, cells_in_mean_);
+        for (int x = 0; x < 256; ++x) limit16_[x] = static_cast<std::uint16_t>(limits[x]);
         limit_test_ = {limit16_.data(), factor, c_.scale,
                        c_.detector == DetectorKind::cfar ? 0.0 : c_.offset};
         break;
       }
-      case U8Path::limit64: {
-        const std::uint64_t u_max = table_.fixed[255] * static_cast<std::uint64_t>(cells_in_mean_);
-        for (int x = 0; x < 256; ++x) limit64_[x] = count_below(u_max, table_.value[x], threshold);
+      case U8Path::limit64:
+        limit64_ = reference::mean_limits(c_, table_, cells_in_mean_);
         break;
-      }
       case U8Path::rank8: {
-        // Detection iff v(x) > T(v(x_k)); T(v(y)) is nondecreasing in y, so
-        // iff x_k <= q[x] = max{y : T(v(y)) < v(x)} (none: x <= never_max_).
+        // Detection iff v(x) > T(v(x_k)), iff x_k <= q[x] (estimator_tables.hpp);
+        // when there is no such q, x <= never_max_.
         const Estimator& full = estimators_.back();
         rank_ = full.rank;
         never_max_ = -1;
+        const auto levels = reference::rank_levels(c_, table_);
         for (int x = 0; x < 256; ++x) {
-          int q = -1;
-          while (q < 255 && reference::threshold_of(c_, table_.value[q + 1]) < table_.value[x]) ++q;
+          const int q = levels[x];
           if (q < 0) never_max_ = x;
           q_[x] = static_cast<std::uint8_t>(std::max(q, 0));
         }
         break;
       }
-      case U8Path::level: {
-        level_min_ = 256;  // smallest x with v(x) > b
-        for (int x = 255; x >= 0 && table_.value[x] > c_.offset; --x) level_min_ = x;
+      case U8Path::level:
+        level_min_ = reference::first_level_above(table_, c_.offset);  // smallest x with v(x) > b
         break;
-      }
-      case U8Path::reference:
-      case U8Path::kstrongest: break;
+      case U8Path::kstrongest:
+        kstrongest_lowest_ = reference::first_level_at_least(table_, c_.z_min);
+        break;
+      case U8Path::reference: break;
     }
   }
 
@@ -317,8 +310,7 @@ class SimdKernel final : public Kernel {
   // percent of a Navtech row, so eight cells at a time are first tested for
   // any byte that may be one (SWAR), and only those words are looked at.
   void kstrongest_u8(const std::uint8_t* x, std::size_t g0, std::size_t g1, std::uint8_t* mask) {
-    int lowest = 256;  // smallest x with v(x) >= z_min
-    for (int v = 255; v >= 0 && table_.value[v] >= c_.z_min; --v) lowest = v;
+    const int lowest = kstrongest_lowest_;  // smallest x with v(x) >= z_min
     std::array<std::uint32_t, 256> histogram{};
     const std::uint8_t low = static_cast<std::uint8_t>(std::min(lowest, 255));
     std::size_t i = g0;
@@ -466,7 +458,7 @@ class SimdKernel final : public Kernel {
   std::array<std::uint64_t, 256> limit64_{};
   LimitTest limit_test_;
   std::array<std::uint8_t, 256> q_{};
-  int rank_ = 1, never_max_ = -1, level_min_ = 256;
+  int rank_ = 1, never_max_ = -1, level_min_ = 256, kstrongest_lowest_ = 256;
   // Scratch, sized on first use.
   std::vector<std::uint16_t> p16_;
   std::vector<std::uint64_t> p64_;

@@ -1,7 +1,8 @@
 // The host-built lookup tables that make every uint8 test on the device an
 // integer comparison (see kernels/detect_u8.cl), and the per-window-size OS
-// ranks and TM trims. Built with the reference arithmetic of
-// core/reference_rows.hpp, so the device reproduces the oracle exactly.
+// ranks and TM trims, laid out for the device. Their entries come from
+// core/estimator_tables.hpp, the tables the CPU backends use too, so the
+// device reproduces the oracle exactly.
 #pragma once
 
 #include <cstdint>

@@ -1,0 +1,56 @@
+#include "bfar/core/estimator_tables.hpp"
+
+#include <algorithm>
+
+#include "bfar/core/reference_rows.hpp"
+
+namespace bfar::reference {
+
+std::vector<Estimator> estimators_by_cells(const DetectorConfig& c) {
+  std::vector<Estimator> out;
+  if (!c.uses_estimator()) return out;
+  for (int n = 0; n <= c.full_window_cells(); ++n) {
+    const int left = std::min(n, c.train);
+    out.push_back(n == 0 ? Estimator{c.estimator} : estimator_at(c, WindowCells{left, n - left}));
+  }
+  return out;
+}
+
+std::array<std::uint64_t, 256> mean_limits(const DetectorConfig& c, const DomainTable& t, int m) {
+  const double factor = mean_factor(t, static_cast<std::size_t>(m));
+  const auto threshold = [&](std::uint64_t u) {
+    return threshold_of(c, static_cast<double>(u) * factor);
+  };
+  const std::uint64_t u_max = t.fixed[255] * static_cast<std::uint64_t>(m);
+  std::array<std::uint64_t, 256> limit{};
+  for (int x = 0; x < 256; ++x)
+    limit[static_cast<std::size_t>(x)] =
+        count_below(u_max, t.value[static_cast<std::size_t>(x)], threshold);
+  return limit;
+}
+
+std::array<int, 256> rank_levels(const DetectorConfig& c, const DomainTable& t) {
+  std::array<int, 256> levels{};
+  for (int x = 0; x < 256; ++x) {
+    int q = -1;
+    while (q < 255 && threshold_of(c, t.value[static_cast<std::size_t>(q + 1)]) <
+                          t.value[static_cast<std::size_t>(x)])
+      ++q;
+    levels[static_cast<std::size_t>(x)] = q;
+  }
+  return levels;
+}
+
+int first_level_above(const DomainTable& t, double level) {
+  int first = 256;
+  for (int x = 255; x >= 0 && t.value[static_cast<std::size_t>(x)] > level; --x) first = x;
+  return first;
+}
+
+int first_level_at_least(const DomainTable& t, double level) {
+  int first = 256;
+  for (int x = 255; x >= 0 && t.value[static_cast<std::size_t>(x)] >= level; --x) first = x;
+  return first;
+}
+
+}  // namespace bfar::reference
