@@ -1,4 +1,4 @@
-// bfar bench: the detector benchmarks of bench_cases.hpp (DESIGN.md §7), run
+// bfar bench: the detector benchmarks of bfar/bench/bench.hpp (DESIGN.md §7), run
 // through Google Benchmark, every figure a ratio to the naive per-cell loop
 // and to the memory roofline measured in the same run.
 //
@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "bfar/apps/commands.hpp"
-#include "bfar/bench/bench_cases.hpp"
+#include "bfar/bench/bench.hpp"
 
 namespace bfar::cli {
 namespace {

@@ -1,9 +1,26 @@
 # Benchmark cases shared by the Google Benchmark suites and `bfar bench`.
+# rng.hpp and capture_reporter.hpp are internal and not installed.
 find_package(benchmark REQUIRED)
 bfar_library(bench SOURCES
-  bench_cases.cpp
+  capture_reporter.cpp
+  cases.cpp
+  machine.cpp
+  naive_detector.cpp
+  navtech_scan.cpp
+  report.cpp
+  roofline.cpp
+  suite.cpp
+  system_info.cpp
   PUBLIC_HEADERS
-  bench_cases.hpp
+  bench.hpp
+  cases.hpp
+  machine.hpp
+  naive_detector.hpp
+  navtech_scan.hpp
+  report.hpp
+  roofline.hpp
+  suite.hpp
+  system_info.hpp
   DEPS bfar::detector benchmark::benchmark)
 add_executable(bfar_benchmarks benchmarks_main.cpp)
 target_link_libraries(bfar_benchmarks PRIVATE bfar::bench)

@@ -1,5 +1,5 @@
 // bfar_benchmarks: the plain Google Benchmark binary over the cases of
-// bench_cases.hpp — every case x every supported backend (batch cases with
+// bench.hpp — every case x every supported backend (batch cases with
 // 1 thread and with all threads), plus the naive and roofline peers as their
 // own benchmarks. Google Benchmark's flags all work, e.g.
 //
@@ -17,7 +17,7 @@
 #include <exception>
 #include <iostream>
 
-#include "bfar/bench/bench_cases.hpp"
+#include "bfar/bench/bench.hpp"
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
