@@ -15,6 +15,7 @@
 #include <variant>
 #include <vector>
 
+#include "bfar/apps/cli_errors.hpp"
 #include "bfar/apps/commands.hpp"
 #include "bfar/apps/detector_options.hpp"
 #include "bfar/detector/batch_detector.hpp"
@@ -43,16 +44,6 @@ struct DetectCommand {
 double ms_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
       .count();
-}
-
-/// Checks --threads alone (a negative or too large count), without reading
-/// BFAR_THREADS, which only matters when several inputs run in parallel.
-void check_threads_option(int threads) {
-  try {
-    if (threads != 0) resolve_thread_count(threads);
-  } catch (const ConfigError& e) {
-    throw ConfigError(option_for_field(e.field()), e.value(), e.reason());
-  }
 }
 
 template <class T>
@@ -127,13 +118,11 @@ void reject_per_scan_outputs(const DetectCommand& o) {
 }
 
 BatchDetector make_batch(const DetectCommand& o, const DetectorConfig& config) {
-  try {
+  // Only the thread count is an option here; BFAR_THREADS keeps its own name.
+  return with_options(FieldOptions{{"threads", "--threads"}}, [&] {
     return o.backend.empty() ? BatchDetector(config, OutputRequest{}, o.threads)
                              : BatchDetector(config, o.backend, OutputRequest{}, o.threads);
-  } catch (const ConfigError& e) {
-    if (e.field() != "threads") throw;  // BFAR_THREADS keeps its own name
-    throw ConfigError(option_for_field(e.field()), e.value(), e.reason());
-  }
+  });
 }
 
 struct ScanSummary {

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "bfar/apps/cli_errors.hpp"
 #include "bfar/apps/commands.hpp"
 #include "bfar/eval/evaluation.hpp"
 #include "bfar/eval/evaluation_json.hpp"
@@ -32,12 +33,8 @@ struct EvalCommand {
 };
 
 /// The option that sets a field of EvaluationConfig.
-std::string option_for(const std::string& field) {
-  if (field == "step") return "--step";
-  if (field == "lengths_m") return "--lengths";
-  if (field == "max_time_difference_us") return "--max-dt-us";
-  return field;
-}
+const FieldOptions kOptions{
+    {"step", "--step"}, {"lengths_m", "--lengths"}, {"max_time_difference_us", "--max-dt-us"}};
 
 std::string fixed(double value, int decimals) {
   char buffer[64];
@@ -95,12 +92,10 @@ void run_eval(const EvalCommand& o) {
   config.drift.lengths_m = o.lengths;
   config.association.max_time_difference_us = o.max_dt_us;
   std::optional<eval::TrajectoryFormat> format;
-  try {
+  with_options(kOptions, [&] {
     eval::validate(config);
     if (o.format != "auto") format = eval::parse_trajectory_format(o.format, "--format");
-  } catch (const ConfigError& e) {
-    throw ConfigError(option_for(e.field()), e.value(), e.reason());
-  }
+  });
 
   std::vector<eval::SequenceEvaluation> sequences;
   for (std::size_t k = 0; k < o.files.size(); k += 2)

@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "bfar/apps/cli_errors.hpp"
 #include "bfar/apps/commands.hpp"
 #include "bfar/apps/odometry_benchmark.hpp"
 #include "bfar/apps/detector_options.hpp"
@@ -147,14 +148,10 @@ void print_table(const eval::Grid& grid, const std::vector<eval::GridCell>& cell
 }
 
 void run(const GridCommand& cmd) {
-  try {
-    if (cmd.threads != 0) resolve_thread_count(cmd.threads);
-  } catch (const ConfigError& e) {
-    throw ConfigError("--threads", e.value(), e.reason());
-  }
+  check_threads_option(cmd.threads);
   std::vector<std::unique_ptr<io::Sequence>> sequences;
   eval::GridSetup setup;
-  try {
+  with_options(option_of, [&] {
     setup.spec = spec_of(cmd);
     eval::validate(setup.spec);
     for (const auto& path : cmd.paths) {
@@ -165,17 +162,11 @@ void run(const GridCommand& cmd) {
     setup.evaluation.drift.step = cmd.step;
     if (!cmd.lengths.empty()) setup.evaluation.drift.lengths_m = cmd.lengths;
     setup.frames = cmd.frames;
-  } catch (const ConfigError& e) {
-    throw ConfigError(option_of(e.field()), e.value(), e.reason());
-  }
+  });
   const eval::GridMetric metric = setup.spec.metric;
   const eval::GridSpec spec = setup.spec;
   std::optional<eval::Grid> grid;
-  try {
-    grid.emplace(std::move(setup));
-  } catch (const ConfigError& e) {
-    throw ConfigError(option_of(e.field()), e.value(), e.reason());
-  }
+  with_options(option_of, [&] { grid.emplace(std::move(setup)); });
 
   const fs::path out(cmd.out);
   std::error_code ec;

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "bfar/apps/cli_errors.hpp"
 #include "bfar/apps/commands.hpp"
 #include "bfar/io/sequence.hpp"
 #include "bfar/io/sequence_report.hpp"
@@ -70,36 +71,35 @@ void print_text(const io::SequenceReport& r) {
   for (const std::string& p : r.problems) std::cout << "    - " << p << "\n";
 }
 
-void run_info(const InfoCommand& o) {
-  try {
-    io::SequenceOptions options;
-    if (o.format != "auto") options.format = io::parse_dataset_format(o.format);
-    options.resolution_m = o.resolution;
-    const io::Sequence sequence = io::Sequence::open(o.path, options);
-    io::ReportOptions report_options;
-    report_options.verify = o.verify;
-    const io::SequenceReport report = io::make_report(sequence, report_options);
-    if (o.json)
-      std::cout << to_json(report).dump(2) << "\n";
-    else
-      print_text(report);
-    if (report.bad_scans.empty()) return;
-    if (o.skip_bad) {
-      for (const io::SkippedScan& bad : report.bad_scans)
-        std::cerr << "bfar: warning: skipped " << bad.reason << "\n";
-      return;
-    }
-    std::string message = "--verify: " + std::to_string(report.bad_scans.size()) + " of " +
-                          std::to_string(report.scans) + " scans cannot be decoded: ";
-    for (std::size_t i = 0; i < report.bad_scans.size(); ++i)
-      message += (i > 0 ? "; " : "") + report.bad_scans[i].reason;
-    throw InputError(message);
-  } catch (const ConfigError& e) {
-    // The library's field names, as the options a user typed.
-    if (e.field() == "resolution_m") throw ConfigError("--resolution", e.value(), e.reason());
-    if (e.field() == "format") throw ConfigError("--format", e.value(), e.reason());
-    throw;
+void describe_sequence(const InfoCommand& o) {
+  io::SequenceOptions options;
+  if (o.format != "auto") options.format = io::parse_dataset_format(o.format);
+  options.resolution_m = o.resolution;
+  const io::Sequence sequence = io::Sequence::open(o.path, options);
+  io::ReportOptions report_options;
+  report_options.verify = o.verify;
+  const io::SequenceReport report = io::make_report(sequence, report_options);
+  if (o.json)
+    std::cout << to_json(report).dump(2) << "\n";
+  else
+    print_text(report);
+  if (report.bad_scans.empty()) return;
+  if (o.skip_bad) {
+    for (const io::SkippedScan& bad : report.bad_scans)
+      std::cerr << "bfar: warning: skipped " << bad.reason << "\n";
+    return;
   }
+  std::string message = "--verify: " + std::to_string(report.bad_scans.size()) + " of " +
+                        std::to_string(report.scans) + " scans cannot be decoded: ";
+  for (std::size_t i = 0; i < report.bad_scans.size(); ++i)
+    message += (i > 0 ? "; " : "") + report.bad_scans[i].reason;
+  throw InputError(message);
+}
+
+void run_info(const InfoCommand& o) {
+  // The library's field names, as the options a user typed.
+  with_options(FieldOptions{{"resolution_m", "--resolution"}, {"format", "--format"}},
+               [&] { describe_sequence(o); });
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "bfar/apps/cli_errors.hpp"
 #include "bfar/apps/commands.hpp"
 #include "bfar/apps/detector_options.hpp"
 #include "bfar/core/error.hpp"
@@ -36,14 +37,10 @@ void run_pfa(const PfaOptions& o) {
     c.trim_hi = o.trim[1];
   }
   const Convention convention = parse_convention(o.convention, "--convention");
-  try {
-    validate(c);
-  } catch (const ConfigError& e) {
-    throw ConfigError(option_for_field(e.field()), e.value(), e.reason());
-  }
+  with_options(option_for_field, [&] { validate(c); });
   const WindowCells cells{c.train, c.train};
   const Estimator est = estimator_at(c, cells);
-  try {
+  with_options(option_for_field, [&] {
     const double a = o.scale ? *o.scale : scale_for_pfa_ub(est, cells, *o.pfa_ub, convention);
     const double ub = pfa_ub(est, cells, a, convention);
     nlohmann::json out{{"estimator", o.estimator}, {"n", cells.total()},
@@ -68,9 +65,7 @@ void run_pfa(const PfaOptions& o) {
     for (const char* key : {"estimator", "n", "convention", "scale", "scale_mean", "offset",
                             "pfa_ub", "noise_power", "pfa", "snr", "pd"})
       if (out.contains(key)) std::cout << std::left << std::setw(12) << key << out[key] << "\n";
-  } catch (const ConfigError& e) {
-    throw ConfigError(option_for_field(e.field()), e.value(), e.reason());
-  }
+  });
 }
 
 }  // namespace

@@ -22,6 +22,7 @@
 #include <variant>
 #include <vector>
 
+#include "bfar/apps/cli_errors.hpp"
 #include "bfar/apps/commands.hpp"
 #include "bfar/apps/detector_options.hpp"
 #include "bfar/apps/odometry_benchmark.hpp"
@@ -69,27 +70,23 @@ PictureStyle style_of(const ShowCommand& o) {
   if (o.size_px < 0) throw ConfigError("--size", std::to_string(o.size_px), "must be positive");
   style.size_px = static_cast<std::size_t>(o.size_px);
   style.range_m = o.range_m;
-  try {
-    validate(style);
-  } catch (const ConfigError& e) {
-    throw ConfigError(e.field() == "size_px" ? "--size" : "--range", e.value(), e.reason());
-  }
+  const auto option_of = [](const std::string& field) {
+    return std::string(field == "size_px" ? "--size" : "--range");
+  };
+  with_options(option_of, [&] { validate(style); });
   return style;
 }
 
 /// The odometry config of --preset for `format` with the command's detector.
 odometry::OdometryConfig config_for(const ShowCommand& o, io::DatasetFormat format,
                                     const std::optional<DetectorConfig>& detector) {
-  odometry::OdometryConfig config;
-  try {
-    config = odometry_preset_for(o.preset, format);
+  return with_options(option_for_field, [&] {
+    odometry::OdometryConfig config = odometry_preset_for(o.preset, format);
     config.backend = o.backend;
     if (detector) config.detector = *detector;
     odometry::validate(config);
-  } catch (const ConfigError& e) {
-    throw ConfigError(option_for_field(e.field()), e.value(), e.reason());
-  }
-  return config;
+    return config;
+  });
 }
 
 template <class T>
@@ -123,11 +120,7 @@ io::SequenceOptions sequence_options(const std::string& format) {
   if (format == "npy")
     throw ConfigError("--format", format,
                       "a sequence folder is oxford, boreas, mulran or radiate (npy is a file)");
-  try {
-    options.format = io::parse_dataset_format(format);
-  } catch (const ConfigError& e) {
-    throw ConfigError("--format", e.value(), e.reason());
-  }
+  options.format = with_option("--format", [&] { return io::parse_dataset_format(format); });
   return options;
 }
 
@@ -187,11 +180,7 @@ RgbImage show_file(const ShowCommand& o, const std::optional<DetectorConfig>& de
     throw ConfigError("--scan", std::to_string(*o.scan),
                       "picks a scan of a sequence folder; " + o.path + " is a single scan file");
   io::AnyScanOptions read;
-  try {
-    read.format = io::parse_any_scan_format(o.format);
-  } catch (const ConfigError& e) {
-    throw ConfigError("--format", e.value(), e.reason());
-  }
+  read.format = with_option("--format", [&] { return io::parse_any_scan_format(o.format); });
   const io::AnyScanFile file = io::read_any_scan(o.path, read);
   const odometry::OdometryConfig config = config_for(o, dataset_of(file.format), detector);
   shown.format = io::to_string(file.format);

@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "bfar/apps/cli_errors.hpp"
 #include "bfar/apps/commands.hpp"
 #include "bfar/core/threads.hpp"
 #include "bfar/core/error.hpp"
@@ -31,21 +32,16 @@ struct SimulateCommand {
 };
 
 // Library field names -> the options that set them.
-ConfigError as_option_error(const ConfigError& e) {
-  const std::string& f = e.field();
-  const std::string option = f == "scenario"    ? "--scenario"
-                             : f == "frames"    ? "--frames"
-                             : f == "length_m"  ? "--length-m"
-                             : f == "speed_mps" ? "--speed"
-                             : f == "threads"   ? "--threads"
-                                                : f;
-  return ConfigError(option, e.value(), e.reason());
-}
+const FieldOptions kOptions{{"scenario", "--scenario"},
+                            {"frames", "--frames"},
+                            {"length_m", "--length-m"},
+                            {"speed_mps", "--speed"},
+                            {"threads", "--threads"}};
 
 void run_simulate(const SimulateCommand& o) {
   sim::SimulatorConfig config;
   std::optional<sim::Simulator> simulator;
-  try {
+  with_options(kOptions, [&] {
     config.scenario = sim::parse_scenario(o.scenario);
     config.seed = o.seed;
     if (o.frames) config.frames = *o.frames;
@@ -53,9 +49,7 @@ void run_simulate(const SimulateCommand& o) {
     config.speed_mps = o.speed;
     if (o.threads != 0) resolve_thread_count(o.threads);  // a bad count fails before any work
     simulator.emplace(config);
-  } catch (const ConfigError& e) {
-    throw as_option_error(e);
-  }
+  });
   sim::WriteOptions options;
   options.threads = o.threads;
   options.force = o.force;

@@ -4,6 +4,7 @@
 #include <iterator>
 #include <map>
 
+#include "bfar/apps/cli_errors.hpp"
 #include "bfar/core/error.hpp"
 #include "bfar/core/threshold_math.hpp"
 #include "bfar/odometry/config.hpp"
@@ -91,7 +92,11 @@ std::string option_for_field(const std::string& field) {
 }
 
 DetectorConfig to_config(const DetectorOptions& o) {
-  try {
+  // Fields the parsers already named as options (--detector ...) keep their name.
+  const auto option_of = [](const std::string& field) {
+    return field.rfind("--", 0) == 0 ? field : option_for_field(field);
+  };
+  return with_options(option_of, [&] {
     DetectorConfig c;
     c.detector = parse_detector(o.detector, "--detector");
     c.estimator = parse_estimator(o.estimator, "--estimator");
@@ -116,10 +121,7 @@ DetectorConfig to_config(const DetectorOptions& o) {
     }
     validate(c);
     return c;
-  } catch (const ConfigError& e) {
-    const bool cli_name = e.field().rfind("--", 0) == 0;
-    throw ConfigError(cli_name ? e.field() : option_for_field(e.field()), e.value(), e.reason());
-  }
+  });
 }
 
 }  // namespace bfar::cli

@@ -9,6 +9,7 @@
 #include <exception>
 #include <mutex>
 
+#include "bfar/apps/cli_errors.hpp"
 #include "bfar/apps/odometry_benchmark.hpp"
 #include "bfar/apps/progress.hpp"
 #include "bfar/core/threads.hpp"
@@ -69,12 +70,8 @@ ExperimentsData prepare_experiments(const ExperimentsConfig& config, bool quiet)
   } else {
     const auto cache = benchmark_cache_dir();
     for (const auto& name : config.scenarios) {
-      sim::Scenario scenario;
-      try {
-        scenario = sim::parse_scenario(name);
-      } catch (const ConfigError& e) {
-        throw ConfigError("--scenarios", e.value(), e.reason());
-      }
+      const sim::Scenario scenario =
+          with_option("--scenarios", [&] { return sim::parse_scenario(name); });
       folders.emplace_back(name, benchmark_sequence(cache, scenario, data.threads, quiet));
     }
   }
@@ -99,17 +96,12 @@ ExperimentsData prepare_experiments(const ExperimentsConfig& config, bool quiet)
     setup.sequences.push_back({s.sequence.get(), s.odometry, s.scans});
   setup.evaluation = config.evaluation;
   if (config.frames > 0) setup.frames = config.frames;
-  try {
-    data.grid = std::make_unique<eval::Grid>(std::move(setup));
-  } catch (const ConfigError& e) {
-    const std::string& f = e.field();
-    const std::string option = f == "a" ? "--a" : f == "b" ? "--b"
-                               : f == "lengths_m"         ? "--lengths"
-                               : f == "step"              ? "--step"
-                               : f == "frames"            ? "--frames"
-                                                          : f;
-    throw ConfigError(option, e.value(), e.reason());
-  }
+  const FieldOptions grid_options{{"a", "--a"},
+                                  {"b", "--b"},
+                                  {"lengths_m", "--lengths"},
+                                  {"step", "--step"},
+                                  {"frames", "--frames"}};
+  with_options(grid_options, [&] { data.grid = std::make_unique<eval::Grid>(std::move(setup)); });
 
   // CA-CFAR at every (window, Pfa), then k-strongest, on every sequence.
   for (int train : config.cfar_train)
