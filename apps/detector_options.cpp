@@ -1,7 +1,6 @@
 #include "bfar/apps/detector_options.hpp"
 
 #include <algorithm>
-#include <iterator>
 #include <map>
 
 #include "bfar/apps/cli_errors.hpp"
@@ -10,16 +9,6 @@
 #include "bfar/odometry/config.hpp"
 
 namespace bfar::cli {
-namespace {
-
-// The options that define a detector. --min-range and --max-range only
-// narrow one: given alone they keep the preset's detector.
-const char* const kDetectorFlags[] = {"--detector", "--estimator", "--train",  "--guard",
-                                      "--min-train", "--rank",     "--trim",   "--scale",
-                                      "--pfa-ub",    "--offset",   "--domain", "--k",
-                                      "--zmin"};
-
-}  // namespace
 
 // "cfear1: k-strongest k=12 z_min=60 raw; ...": what each preset detects with.
 std::string preset_detectors() {
@@ -33,10 +22,17 @@ std::string preset_detectors() {
 
 void add_detector_options(CLI::App& cmd, DetectorOptions& o, DetectorDefaults defaults) {
   const bool own = defaults == DetectorDefaults::options;
-  // With a preset, the options' own defaults are not what runs: show none.
-  const auto with_default = [own](CLI::Option* option) {
-    if (own) option->capture_default_str();
+  // Every option but --min-range and --max-range defines a detector: those
+  // two only narrow one, so given alone they keep the preset's detector.
+  o.defining_flags.clear();
+  const auto defines = [&o](CLI::Option* option) {
+    o.defining_flags.push_back(option->get_name());
     return option;
+  };
+  // With a preset, the options' own defaults are not what runs: show none.
+  const auto with_default = [own, &defines](CLI::Option* option) {
+    if (own) option->capture_default_str();
+    return defines(option);
   };
   with_default(cmd.add_option(
       "--detector", o.detector,
@@ -46,36 +42,40 @@ void add_detector_options(CLI::App& cmd, DetectorOptions& o, DetectorDefaults de
   with_default(cmd.add_option("--estimator", o.estimator, "Noise estimator: ca | go | so | os | tm"));
   with_default(cmd.add_option("--train", o.train, "Training cells per side"));
   with_default(cmd.add_option("--guard", o.guard, "Guard cells per side"));
-  cmd.add_option("--min-train", o.min_train,
-                 "Fewest training cells (both sides) for a cell to be tested [default: --train]");
-  cmd.add_option("--rank", o.rank, "OS: rank k, 1-based, in the full window [default: 3/4 of 2T]");
-  cmd.add_option("--trim", o.trim, "TM: cells trimmed from below and above (LO HI)")
+  defines(cmd.add_option(
+      "--min-train", o.min_train,
+      "Fewest training cells (both sides) for a cell to be tested [default: --train]"));
+  defines(cmd.add_option("--rank", o.rank,
+                         "OS: rank k, 1-based, in the full window [default: 3/4 of 2T]"));
+  defines(cmd.add_option("--trim", o.trim, "TM: cells trimmed from below and above (LO HI)"))
       ->expected(2);
-  auto* scale = cmd.add_option("--scale", o.scale, "Scale a on the mean noise estimate [default: 1]");
-  auto* pfa = cmd.add_option("--pfa-ub", o.pfa_ub,
-                             "Set a from the false-alarm upper bound (the Pfa for cfar)");
+  auto* scale = defines(
+      cmd.add_option("--scale", o.scale, "Scale a on the mean noise estimate [default: 1]"));
+  auto* pfa = defines(cmd.add_option("--pfa-ub", o.pfa_ub,
+                                     "Set a from the false-alarm upper bound (the Pfa for cfar)"));
   scale->excludes(pfa);
   with_default(cmd.add_option("--offset", o.offset, "Offset b, in domain units"));
   with_default(cmd.add_option("--domain", o.domain, "raw | amplitude (10^(x/40)) | power (10^(x/20))"));
   with_default(cmd.add_option("--k", o.k, "kstrongest: cells kept per azimuth"));
   with_default(cmd.add_option("--zmin", o.z_min, "kstrongest: smallest value kept"));
-  with_default(cmd.add_option("--min-range", o.min_range,
-                              own ? std::string("Nearest range tested, metres")
-                                  : std::string("Nearest range tested, metres, with a detector "
-                                                "option (the preset's gate, 2.5-200 m, always "
-                                                "applies)")));
+  auto* min_range = cmd.add_option(
+      "--min-range", o.min_range,
+      own ? std::string("Nearest range tested, metres")
+          : std::string("Nearest range tested, metres, with a detector option (the preset's "
+                        "gate, 2.5-200 m, always applies)"));
+  if (own) min_range->capture_default_str();
   cmd.add_option("--max-range", o.max_range,
                  own ? "Farthest range tested, metres [default: all]"
                      : "Farthest range tested, metres, with a detector option");
 }
 
-bool detector_options_given(const CLI::App& cmd) {
-  return std::any_of(std::begin(kDetectorFlags), std::end(kDetectorFlags),
-                     [&](const char* flag) { return cmd.count(flag) > 0; });
+bool detector_options_given(const CLI::App& cmd, const DetectorOptions& options) {
+  return std::any_of(options.defining_flags.begin(), options.defining_flags.end(),
+                     [&](const std::string& flag) { return cmd.count(flag) > 0; });
 }
 
 std::optional<DetectorConfig> custom_detector(const CLI::App& cmd, const DetectorOptions& options) {
-  if (!detector_options_given(cmd)) return std::nullopt;
+  if (!detector_options_given(cmd, options)) return std::nullopt;
   return to_config(options);
 }
 

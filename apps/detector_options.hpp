@@ -26,6 +26,9 @@ struct DetectorOptions {
   double z_min = 55.0;
   double min_range = 0.0;
   std::optional<double> max_range;
+  /// The options that define a detector, as add_detector_options registered
+  /// them (all but --min-range and --max-range).
+  std::vector<std::string> defining_flags;
 };
 
 /// Where a command's detector comes from when no detector option is given.
@@ -46,12 +49,13 @@ void add_detector_options(CLI::App& cmd, DetectorOptions& options,
 /// ConfigError naming the command-line option.
 DetectorConfig to_config(const DetectorOptions& options);
 
-/// Whether an option that defines a detector (those of add_detector_options
-/// but --min-range and --max-range) was given on `cmd`. Commands whose
-/// detector comes from a preset (odometry, show) replace it only then.
-bool detector_options_given(const CLI::App& cmd);
+/// Whether an option that defines a detector (options.defining_flags: those
+/// of add_detector_options but --min-range and --max-range) was given on
+/// `cmd`. Commands whose detector comes from a preset (odometry, show)
+/// replace it only then.
+bool detector_options_given(const CLI::App& cmd, const DetectorOptions& options);
 
-/// to_config(options) when detector_options_given(cmd), else nullopt (keep the
+/// to_config(options) when detector_options_given(cmd, options), else nullopt (keep the
 /// preset's detector). Throws what to_config throws.
 std::optional<DetectorConfig> custom_detector(const CLI::App& cmd, const DetectorOptions& options);
 
