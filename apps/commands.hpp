@@ -1,6 +1,7 @@
 // The bfar subcommands. Each add_*_command registers its options and a
-// callback on `app`; callbacks throw bfar::Error (or CLI::Error) on failure
-// and main() turns that into one line on stderr and a non-zero exit status.
+// callback on `app`; callbacks throw bfar::Error on failure (exit status 1)
+// or CLI::Error for a usage error CLI11 cannot see, such as options that do
+// not go together (exit status 2); main() prints one line on stderr.
 #pragma once
 
 #include <CLI/CLI.hpp>

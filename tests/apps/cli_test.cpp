@@ -52,6 +52,54 @@ TEST(Cli, Version) {
   EXPECT_EQ(r.out.rfind("bfar 0.", 0), 0u) << r.out;
 }
 
+// Exit status: 0 success and help, 2 usage errors, 1 failures while running (README).
+TEST(Cli, BareBfarPrintsTheHelp) {
+  const Result r = bfar("");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out, bfar("--help").out);
+  EXPECT_NE(r.out.find("odometry"), std::string::npos) << r.out;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+}
+
+TEST(Cli, HelpExitsZero) {
+  for (const char* args : {"--help", "detect --help", "odometry --help", "bench --help"}) {
+    const Result r = bfar(args);
+    EXPECT_EQ(r.status, 0) << args << ": " << r.err;
+    EXPECT_NE(r.out.find("--"), std::string::npos) << args;
+  }
+}
+
+TEST(Cli, UnknownCommandNamesItselfAndListsTheCommands) {
+  const Result r = bfar("detcet scan.npy");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err_lines(), 1) << r.err;
+  EXPECT_NE(r.err.find("'detcet'"), std::string::npos) << r.err;
+  for (const char* command : {"backends", "detect", "odometry", "bench", "experiments"})
+    EXPECT_NE(r.err.find(command), std::string::npos) << command << ": " << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+TEST(Cli, UsageErrorsExitTwo) {
+  for (const char* args : {"--no-such-option", "detect", "detect scan.npy --no-such-option",
+                           "pfa --train ten", "pfa --train 10 --scale 1 --pfa-ub 0.1",
+                           "eval a.txt"}) {
+    const Result r = bfar(args);
+    EXPECT_EQ(r.status, 2) << args << ": " << r.err;
+    EXPECT_EQ(r.err_lines(), 1) << args << ": " << r.err;
+  }
+}
+
+TEST(Cli, FailuresWhileRunningExitOne) {
+  const fs::path dir = scratch("exit-one");
+  for (const std::string& args :
+       {"detect " + (dir / "missing.npy").string(), std::string("pfa --train 0 --scale 1"),
+        std::string("pfa --train 10 --pfa-ub 2"), std::string("detect x.npy --backend no-such")}) {
+    const Result r = bfar(args);
+    EXPECT_EQ(r.status, 1) << args << ": " << r.err;
+    EXPECT_EQ(r.err_lines(), 1) << args << ": " << r.err;
+  }
+}
+
 TEST(Cli, BackendsJson) {
   const Result r = bfar("backends --json");
   ASSERT_EQ(r.status, 0) << r.err;
