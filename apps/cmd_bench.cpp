@@ -1,4 +1,5 @@
-// bfar bench: the detector benchmarks of bfar/bench/bench.hpp (DESIGN.md §7), run
+// bfar bench: the detector benchmarks of bfar/bench/bench.hpp (docs/architecture.md,
+// *Performance*), run
 // through Google Benchmark, every figure a ratio to the naive per-cell loop
 // and to the memory roofline measured in the same run.
 //

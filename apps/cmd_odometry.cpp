@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "bfar/apps/cli_errors.hpp"
 #include "bfar/apps/commands.hpp"
 #include "bfar/apps/detector_options.hpp"
 #include "bfar/apps/odometry_preset.hpp"
@@ -63,14 +64,6 @@ struct OdometryCommand {
   std::vector<double> lengths;
 };
 
-void check_threads(int threads) {
-  try {
-    if (threads != 0) resolve_thread_count(threads);
-  } catch (const ConfigError& e) {
-    throw ConfigError("--threads", e.value(), e.reason());
-  }
-}
-
 struct Run {
   const io::Sequence* sequence = nullptr;
   std::string sequence_name;
@@ -83,12 +76,8 @@ eval::EvaluationConfig evaluation_config(const OdometryCommand& cmd) {
   eval::EvaluationConfig e;
   e.drift.step = cmd.step;
   if (!cmd.lengths.empty()) e.drift.lengths_m = cmd.lengths;
-  try {
-    eval::validate(e);
-  } catch (const ConfigError& err) {
-    const std::string option = err.field() == "step" ? "--step" : "--lengths";
-    throw ConfigError(option, err.value(), err.reason());
-  }
+  with_options([](const std::string& field) { return field == "step" ? "--step" : "--lengths"; },
+               [&] { eval::validate(e); });
   return e;
 }
 
@@ -368,11 +357,7 @@ void run_benchmark(const OdometryCommand& cmd) {
   const eval::EvaluationConfig evaluation = evaluation_config(cmd);
   std::vector<sim::Scenario> scenarios;
   for (const auto& name : cmd.scenarios) {
-    try {
-      scenarios.push_back(sim::parse_scenario(name));
-    } catch (const ConfigError& e) {
-      throw ConfigError("--scenarios", e.value(), e.reason());
-    }
+    scenarios.push_back(with_option("--scenarios", [&] { return sim::parse_scenario(name); }));
   }
   if (scenarios.empty()) throw ConfigError("--scenarios", "", "needs at least one scenario");
   const auto cache = benchmark_cache_dir();
@@ -459,7 +444,7 @@ void add_odometry_command(CLI::App& app) {
   sub->add_flag("--quiet", cmd->quiet, "No progress bar");
   sub->add_flag("--json", cmd->json, "Print JSON on stdout");
   sub->callback([cmd, sub] {
-    check_threads(cmd->threads);
+    check_threads_option(cmd->threads);
     if (cmd->paths.empty()) run_benchmark(*cmd);
     else run_datasets(*cmd, *sub);
   });

@@ -1,6 +1,5 @@
-// Benchmark cases of bfar (DESIGN.md §7), shared by `bfar bench` and the
-// plain Google Benchmark binary `bfar_benchmarks`: this header brings in the
-// whole of bfar::bench.
+// Benchmark cases of bfar (docs/architecture.md, *Performance*), shared by `bfar bench` and the
+// plain Google Benchmark binary `bfar_benchmarks`: this header brings in the whole of bfar::bench.
 //
 // Every figure is a ratio to two peers measured in the same run, on the same
 // inputs, compiled with the same flags:

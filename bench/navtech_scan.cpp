@@ -17,7 +17,7 @@ namespace {
 double power_of(double counts) { return std::pow(10.0, counts / 20.0); }
 
 // Model parameters (counts = 0.5 dB), tuned so that the 400 x 3768 scan has
-// Oxford's statistics (DESIGN.md §4): see scan_stats().
+// Oxford's statistics (docs/architecture.md, *The simulator's radar model*): see scan_stats().
 constexpr double kFloorFar = 2.5;        // noise floor at far range
 constexpr double kFloorNear = 26.0;      // ... at zero range
 constexpr double kFloorDecayBins = 700;  // e-folding of the floor over range

@@ -1,7 +1,6 @@
 // bfar_odometry_benchmarks: CFEAR-style odometry throughput on Oxford-size
-// scans, single-threaded (DESIGN.md §7, "scans per second single-threaded for
-// a fixed configuration, with the stage breakdown"). Google Benchmark's flags
-// all work, e.g.
+// scans, single-threaded (docs/architecture.md, *Performance*, "scans per second single-threaded
+// for a fixed configuration, with the stage breakdown"). Google Benchmark's flags all work, e.g.
 //
 //   bfar_odometry_benchmarks --benchmark_repetitions=5
 //       --benchmark_report_aggregates_only=true --benchmark_format=json

@@ -1,11 +1,10 @@
 // DetectorConfig: every detector behind the one API, and its validation.
 //
-// Window (DESIGN.md §2): for a cell under test (CUT) at bin i of one azimuth,
-// `guard` cells on each side are skipped, then up to `train` cells on each
-// side are training cells. Windows never wrap across azimuths or around
-// range: near the ends of the range axis the window is truncated and the
-// estimate uses only the cells that exist (n_eff = n_left + n_right). A CUT
-// whose window has fewer than `min_train_cells` training cells is not tested.
+// Window (docs/architecture.md, *Conventions*): for a cell under test (CUT) at bin i of one
+// azimuth, `guard` cells on each side are skipped, then up to `train` cells on each side are
+// training cells. Windows never wrap across azimuths or around range: near the ends of the range
+// axis the window is truncated and the estimate uses only the cells that exist (n_eff = n_left +
+// n_right). A CUT whose window has fewer than `min_train_cells` training cells is not tested.
 //
 // Noise estimate Z (in the detector's domain):
 //   ca  mean of the training cells

@@ -1,5 +1,5 @@
 // The detection domain: what the stored values are mapped to before the
-// noise estimate and the test (DESIGN.md §2).
+// noise estimate and the test (docs/architecture.md, *Conventions*).
 //
 // Navtech bins are log-compressed at about 0.5 dB per count, so
 //   raw        v = x

@@ -5,7 +5,8 @@
 // the threshold and noise maps, TM) and build their lookup tables from the
 // same expressions, so that every backend gives bit-identical uint8 masks.
 //
-// The fixed expressions (DESIGN.md §3), with contraction forbidden:
+// The fixed expressions (docs/architecture.md, *The exactness contract*), with contraction
+// forbidden:
 //   uint8   Z = double(S) * c_m,  c_m = 2^-frac_bits / m   (S: exact integer sum of m cells)
 //   float   Z = (sum of the mapped cells in double, left to right) * (1 / m)
 //   bfar    T = a * Z + b;   cfar  T = a * Z;   fixed  T = b;   detection: v > T
@@ -137,7 +138,7 @@ class RowU8Direct : public RowU8Cells {
 // One row of a float scan, mapped to the domain in double. Window sums are
 // direct double sums (left to right): float prefix sums lose digits over
 // 3768 bins, and the power domain spans 10^12, too much even for double
-// prefix differences (DESIGN.md §3).
+// prefix differences (docs/architecture.md, *The exactness contract*).
 class RowF32 {
  public:
   RowF32(Domain domain, std::vector<double>& mapped) : domain_(domain), mapped_(mapped) {}
@@ -176,7 +177,7 @@ class RowF32 {
   const float* row_ = nullptr;
 };
 
-// Noise estimate Z of one CUT (DESIGN.md §2), in the mean convention.
+// Noise estimate Z of one CUT (docs/architecture.md, *Conventions*), in the mean convention.
 template <class Row, class Window>
 inline double estimate(const Row& row, const WindowRanges& w, const Estimator& est, Window& window) {
   const WindowCells cells = w.cells();

@@ -1,9 +1,9 @@
 // Threshold math: false-alarm and detection probabilities of every estimator,
 // and the scale that gives a wanted false-alarm upper bound.
 //
-// Model (DESIGN.md §2, paper §III): in the power domain, noise cells are
-// i.i.d. exponential of mean power mu (square-law detector); the CUT is
-// independent of the training cells. For any estimator Z,
+// Model (docs/architecture.md, *Conventions*; paper §III): in the power domain, noise cells are
+// i.i.d. exponential of mean power mu (square-law detector); the CUT is independent of the training
+// cells. For any estimator Z,
 //   Pfa(a, b, mu) = P(X > aZ + b) = E[exp(-(aZ + b)/mu)] = Pfa_ub(a) * exp(-b/mu),
 //   Pfa_ub(a)     = M(a) = E[exp(-a Z/mu)]   (the paper's eq. (9) with b = 0),
 // and for a Swerling-I target of average SNR S (CUT mean mu(1+S)),

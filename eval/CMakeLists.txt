@@ -1,7 +1,6 @@
-# bfar::eval (see DESIGN.md §1, §6): trajectory files, KITTI drift, ATE, RPE,
-# and the matplotlib plots. The plotting script is embedded at build time:
-# embed_scripts.cmake turns scripts/plot.py into a C++ raw string,
-# regenerated when the script changes.
+# bfar::eval (docs/architecture.md, *Layers* and *Evaluation*): trajectory files, KITTI drift, ATE,
+# RPE, and the matplotlib plots. The plotting script is embedded at build time: embed_scripts.cmake
+# turns scripts/plot.py into a C++ raw string, regenerated when the script changes.
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(TBB REQUIRED)
 

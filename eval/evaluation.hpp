@@ -1,7 +1,6 @@
 // One call that evaluates an estimated trajectory against its ground truth
-// with every metric of this folder (DESIGN.md §6), and the combination of
-// several sequences: what `bfar eval`, `bfar odometry` and the grid search
-// report.
+// with every metric of this folder (docs/architecture.md, *Evaluation*), and the combination of
+// several sequences: what `bfar eval`, `bfar odometry` and the grid search report.
 //
 // evaluate_sequence: associate (association.hpp) -> KITTI drift
 // (kitti_drift.hpp) -> ATE aligned and unaligned (ate.hpp) -> RPE

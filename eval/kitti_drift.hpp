@@ -1,7 +1,7 @@
 // KITTI odometry drift (Geiger et al. 2012, the KITTI devkit's
 // evaluate_odometry), in SE(2), per sequence and across sequences.
 //
-// Definition (DESIGN.md §6), exactly the devkit's:
+// Definition (docs/architecture.md, *Evaluation*), exactly the devkit's:
 //   d_i = distance travelled along the ground truth up to frame i;
 //   for every start frame f = 0, step, 2·step, ... and every length L:
 //     l = the first frame with d_l > d_f + L (the devkit's

@@ -1,6 +1,6 @@
-# bfar::odometry: the CFEAR-style radar odometry pipeline (DESIGN.md §5).
-# Eigen and Ceres appear in public headers (surface points, cost functions),
-# so both are public dependencies.
+# bfar::odometry: the CFEAR-style radar odometry pipeline (docs/architecture.md, *Data flow*). Eigen
+# and Ceres appear in public headers (surface points, cost functions), so both are public
+# dependencies.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
 bfar_library(odometry SOURCES

@@ -1,4 +1,4 @@
-// OdometryConfig: every parameter of the CFEAR-style pipeline (DESIGN.md §5),
+// OdometryConfig: every parameter of the CFEAR-style pipeline (docs/architecture.md, *Data flow*),
 // its validation, and the published parameter sets as presets.
 //
 // Pipeline (Adolfsson et al., "CFEAR Radarodometry", IROS 2021, and "Lidar-
@@ -55,7 +55,7 @@
 
 namespace bfar::odometry {
 
-/// Registration residual (DESIGN.md §5).
+/// Registration residual (docs/architecture.md, *Data flow*).
 enum class CostKind {
   p2l,  ///< point to line: n_q . (R p + t - q), 1 residual
   p2d,  ///< point to distribution: U (R p + t - q), U^T U = Sigma_q^-1, 2 residuals

@@ -1,4 +1,4 @@
-// Odometry: the sequential half of the CFEAR-style pipeline (DESIGN.md §5).
+// Odometry: the sequential half of the CFEAR-style pipeline (docs/architecture.md, *Data flow*).
 //
 //   bfar::odometry::Odometry odo(bfar::odometry::preset("cfear3"));
 //   for (scan, stamp) in sequence:

@@ -1,5 +1,5 @@
 // One-to-many registration of a scan's surface points against the keyframe
-// window with Ceres (CFEAR §III-D, DESIGN.md §5).
+// window with Ceres (CFEAR §III-D; docs/architecture.md, *Data flow*).
 //
 // Round k (k = 0 .. max_rounds-1), from the current estimate T = T_{world<-scan},
 // in four steps:

@@ -2,7 +2,7 @@
 // ceres::LossFunction whose kind, scale and weight can be changed (so a
 // registration keeps a pool of them instead of allocating one per residual).
 //
-// With s = |r|^2 and a = scale (DESIGN.md §5: Huber/Cauchy, a about 0.1):
+// With s = |r|^2 and a = scale (Huber/Cauchy, a about 0.1, as CFEAR uses):
 //   none    rho = s
 //   huber   rho = s                      for s <= a^2
 //               = 2 a sqrt(s) - a^2      otherwise       (ceres::HuberLoss)

@@ -1,4 +1,4 @@
-// Oriented surface points (CFEAR §III-C, DESIGN.md §5).
+// Oriented surface points (CFEAR §III-C; docs/architecture.md, *Data flow*).
 //
 // The points are sampled on a grid of side r / f: for every occupied cell,
 // its centroid c. All points within radius r of c form the neighbourhood;

@@ -1,7 +1,6 @@
-// The OpenCL backend (DESIGN.md §3): uint8 masks bit-identical to the scalar
-// oracle via host-built integer tables (or, for the full windows of raw CA,
-// GO and SO on an fp64 device, the reference expression itself in double),
-// float32 in double on the device.
+// The OpenCL backend (docs/architecture.md, *The exactness contract*): uint8 masks bit-identical to
+// the scalar oracle via host-built integer tables (or, for the full windows of raw CA, GO and SO on
+// an fp64 device, the reference expression itself in double), float32 in double on the device.
 //
 // - Never chosen automatically: it is last in the registry, after scalar,
 //   and runs only when named (BFAR_BACKEND=opencl, find_backend("opencl"),

@@ -1,4 +1,5 @@
-# bfar::sim: the synthetic spinning-radar simulator (DESIGN.md §4).
+# bfar::sim: the synthetic spinning-radar simulator (docs/architecture.md, *The simulator's radar
+# model*).
 find_package(TBB REQUIRED)
 bfar_library(sim SOURCES
   radar_model.cpp

@@ -8,7 +8,7 @@
 //     stored metric changes);
 //   * every field of the odometry config (odometry/config.hpp) except the
 //     backend name, which never changes a result (every backend is
-//     bit-identical on uint8 scans, DESIGN.md §3);
+// bit-identical on uint8 scans, docs/architecture.md, *The exactness contract*);
 //   * every field of the cell's detector except scale and offset (the key);
 //   * the evaluation settings (segment lengths, step, association, RPE delta);
 //   * the sequence: folder name, dataset preset (name, resolution, range

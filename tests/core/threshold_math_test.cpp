@@ -134,7 +134,7 @@ TEST(ThresholdMathPaper, PfaAndPdAreEquations16And18) {
           const double pd_expected =
               std::pow(1.0 + a / (1.0 + s), -20.0) * std::exp(-b / (mu * (1.0 + s)));
           EXPECT_LT(rel_err(pd(kCa, w, a, b, mu, s, Convention::sum), pd_expected), 1e-13);
-          // DESIGN.md §2 in the mean convention.
+          // docs/architecture.md, *Conventions* in the mean convention.
           const double am = 20.0 * a;
           EXPECT_LT(rel_err(pd(kCa, w, am, b, mu, s),
                             std::pow(1.0 + am / (20.0 * (1.0 + s)), -20.0) *

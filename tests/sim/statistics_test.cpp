@@ -1,6 +1,6 @@
-// Each scenario's scans must look like real Oxford scans (DESIGN.md §4):
-// mean about 11.5, standard deviation about 15, about 35 % zeros, a 99th
-// percentile of 73-76 and no saturated pixels in open areas.
+// Each scenario's scans must look like real Oxford scans (docs/architecture.md, *The simulator's
+// radar model*): mean about 11.5, standard deviation about 15, about 35 % zeros, a 99th percentile
+// of 73-76 and no saturated pixels in open areas.
 //
 // Tolerances: real sequences differ from place to place too, and the figures
 // quoted are averages over a whole dataset, while each case here pools 5
