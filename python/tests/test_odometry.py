@@ -1,0 +1,81 @@
+import numpy as np
+import pytest
+
+import bfar
+from conftest import real_clip
+
+
+@pytest.fixture(scope="module")
+def drive():
+    return bfar.simulate("urban", frames=12, seed=3)
+
+
+def test_simulate_in_memory(drive):
+    assert drive.scans.shape == (12, 400, 3768) and drive.scans.dtype == np.uint8
+    assert drive.poses.shape == (12, 3) and drive.stamps_us.shape == (12,)
+    assert np.all(np.diff(drive.stamps_us) > 0) and drive.length_m > 0
+    again = bfar.simulate("urban", frames=12, seed=3, threads=1)
+    assert np.array_equal(again.scans, drive.scans)  # deterministic, whatever the threads
+
+
+@pytest.fixture(scope="module")
+def sim_folder(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("sim") / "urban"
+    summary = bfar.simulate("urban", frames=40, seed=2, out=folder)
+    assert summary.frames == 40 and (folder / "radar.timestamps").is_file()
+    return folder
+
+
+def test_odometry_scan_by_scan_equals_the_run(sim_folder):
+    seq = bfar.Sequence(sim_folder)
+    odo = bfar.Odometry("cfear3", dataset="oxford")
+    steps = [odo.process(scan) for scan in seq]  # bfar.Scan: stamps, angles, resolution
+    assert odo.scans == 40 and steps[0].index == 0 and steps[0].pose == (0.0, 0.0, 0.0)
+    assert steps[-1].pose == odo.pose and steps[-1].timings_ms["total"] > 0
+    assert sum(s.keyframe for s in steps) > 1 and steps[-1].status == "converged"
+    run = bfar.run_odometry(seq, preset="cfear3", threads=2, lengths_m=[5.0, 10.0], step=2)
+    assert np.allclose(np.array([s.pose for s in steps]), run.poses, rtol=0, atol=1e-9)
+    with pytest.raises(bfar.InputError):  # stamps must increase
+        odo.process(seq[0])
+
+
+def test_odometry_on_arrays(drive):
+    odo = bfar.Odometry("cfear3")
+    for scan, stamp in zip(drive.scans, drive.stamps_us):
+        step = odo.process(scan, int(stamp), resolution=drive.resolution_m)
+    assert odo.scans == 12 and np.all(np.isfinite(step.pose)) and step.pose[0] > 5.0
+    with pytest.raises(bfar.ConfigError, match="stamp_us"):
+        odo.process(drive.scans[0])
+    with pytest.raises(bfar.ConfigError, match="resolution"):
+        odo.process(drive.scans[0], 1)
+
+
+def test_odometry_overrides_and_errors():
+    det = bfar.Detector("kstrongest", k=20, z_min=60.0)
+    bfar.Odometry("cfear1", detector=det, backend="scalar")
+    with pytest.raises(bfar.ConfigError) as info:
+        bfar.Odometry("cfear9")
+    assert info.value.field == "preset"
+    with pytest.raises(bfar.BackendError):
+        bfar.Odometry(backend="nope").process(np.zeros((4, 64), np.uint8), 1, resolution=0.1)
+
+
+def test_run_over_a_simulated_sequence(sim_folder, tmp_path):
+    run = bfar.run_odometry(sim_folder, preset="cfear3", threads=2, lengths_m=[5.0, 10.0], step=2)
+    assert run.frames == 40 and run.poses.shape == (40, 3) and run.stamps_us.shape == (40,)
+    assert run.ground_truth.shape == (40, 3) and run.hz > 0
+    m = run.metrics
+    assert m is not None and m.drift_segments > 0 and m.drift_trans_pct < 5.0
+    assert m.ate_m < 1.0 and m.rpe_trans_rmse_m < 0.1
+    again = bfar.run_odometry(bfar.Sequence(sim_folder), threads=1, lengths_m=[5.0, 10.0], step=2)
+    assert np.array_equal(again.poses, run.poses)  # identical for every thread count
+    with pytest.raises(bfar.FileNotFound):
+        bfar.run_odometry(tmp_path / "missing")
+
+
+def test_oxford_clip_odometry():
+    root = real_clip("oxford-2019-01-10-14-36-48-clip")
+    run = bfar.run_odometry(root, preset="cfear3")
+    assert run.frames == 6
+    # Per-pair error of a few centimetres (README of the clips); no KITTI drift on 10 m.
+    assert run.metrics.rpe_trans_rmse_m < 0.1
