@@ -9,11 +9,12 @@ BFAR_BUILD=${BFAR_BUILD:-$BFAR_ROOT/build}
 # GoogleTest and Google Benchmark, OpenCL (the ICD loader and headers, and
 # PoCL as the CPU device that tests and CI run the OpenCL backend on), Eigen
 # and Ceres (odometry), OpenMPI (cluster grid search) and matplotlib (the
-# plots `bfar odometry`, `bfar grid` and `bfar experiments` write).
+# plots `bfar odometry`, `bfar grid` and `bfar experiments` write); python3-dev
+# and python3-venv for the Python package (scripts/test builds and tests it).
 BFAR_PACKAGES=(g++ cmake make libpng-dev libcli11-dev nlohmann-json3-dev libtbb-dev libgtest-dev
                libbenchmark-dev pocl-opencl-icd ocl-icd-opencl-dev opencl-headers
                opencl-clhpp-headers clinfo libeigen3-dev libceres-dev libopenmpi-dev openmpi-bin
-               python3 python3-matplotlib python3-numpy)
+               python3 python3-matplotlib python3-numpy python3-dev python3-venv)
 
 bfar_install_packages() {
   local missing=() pkg
@@ -32,10 +33,40 @@ bfar_install_packages() {
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 
+# Extra arguments go to the CMake configure step.
 bfar_build() {
   local werror=OFF
   [ "${CI:-}" = "true" ] && werror=ON
   cmake -S "$BFAR_ROOT" -B "$BFAR_BUILD" -DCMAKE_BUILD_TYPE=Release -DBFAR_WERROR=$werror \
-    -DBFAR_BUILD_TESTS=ON >/dev/null
+    -DBFAR_BUILD_TESTS=ON "$@" >/dev/null
   cmake --build "$BFAR_BUILD" --parallel "$(nproc)"
+}
+
+# The Python package: a virtual environment under the build folder with the
+# build and test requirements of pyproject.toml (Python packages never go into
+# the system); scripts/test hands its python to the CMake build.
+BFAR_VENV=${BFAR_VENV:-$BFAR_BUILD/python-venv}
+
+bfar_python_venv() {
+  [ -x "$BFAR_VENV/bin/python" ] || /usr/bin/python3 -m venv "$BFAR_VENV"
+  local requires
+  requires=$("$BFAR_VENV/bin/python" -c 'import sys, tomllib
+p = tomllib.load(open(sys.argv[1], "rb"))
+print(" ".join(p["build-system"]["requires"] + p["project"]["optional-dependencies"]["test"]))' \
+    "$BFAR_ROOT/pyproject.toml")
+  # shellcheck disable=SC2086  # one word per requirement
+  "$BFAR_VENV/bin/pip" install --quiet --disable-pip-version-check $requires
+}
+
+# Installs the package into BFAR_VENV from the C++ build folder itself, so the
+# libraries are not built twice: scikit-build-core reconfigures $BFAR_BUILD
+# with the extension on and the folder's tests, apps and benchmarks kept (the
+# wheel build's defaults turn them off), then builds only what changed.
+bfar_python_install() {
+  local generator
+  generator=$(sed -n 's/^CMAKE_GENERATOR:INTERNAL=//p' "$BFAR_BUILD/CMakeCache.txt" 2>/dev/null)
+  CMAKE_GENERATOR=${generator:-Unix Makefiles} CMAKE_BUILD_PARALLEL_LEVEL=$(nproc) \
+    "$BFAR_VENV/bin/pip" install --quiet --disable-pip-version-check --no-build-isolation \
+    --no-deps --config-settings=build-dir="$BFAR_BUILD" --config-settings=cmake.define.BFAR_BUILD_TESTS=ON \
+    --config-settings=cmake.define.BFAR_BUILD_APPS=ON --config-settings=cmake.define.BFAR_BUILD_BENCH=ON "$BFAR_ROOT"
 }
