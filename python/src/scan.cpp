@@ -124,10 +124,8 @@ void bind_scan(nb::module_& m) {
       .def_ro("stamp_us", &PyScan::stamp_us)
       .def_ro("index", &PyScan::index)
       .def("__repr__", [](const PyScan& s) {
-        const auto shape = nb::cast<nb::tuple>(s.data.attr("shape"));
-        return "bfar.Scan(" + std::to_string(nb::cast<std::size_t>(shape[0])) + " x " +
-               std::to_string(nb::cast<std::size_t>(shape[1])) + ", " + s.format + ", " +
-               nb::cast<std::string>(nb::str(s.data.attr("dtype"))) + ")";
+        return nb::str("bfar.Scan(shape={}, dtype={}, format={}, resolution_m={})")
+            .format(s.data.attr("shape"), s.data.attr("dtype"), s.format, s.resolution_m);
       });
 }
 

@@ -74,3 +74,11 @@ def test_radiate_clip():
     scan = seq[0]
     assert scan.data.shape == (400, 576)
     assert scan.resolution_m == pytest.approx(0.173611, rel=1e-5)
+
+
+def test_reprs(tmp_path, scan_u8):
+    np.save(tmp_path / "s.npy", scan_u8)
+    scan = bfar.read_scan(tmp_path / "s.npy")
+    assert repr(scan) == "bfar.Scan(shape=(400, 3768), dtype=uint8, format=npy, resolution_m=0.0438)"
+    assert repr(bfar.Detector(offset=20.0)) == "bfar.Detector(bfar ca train=20 guard=2 a=1 b=20 raw)"
+    assert repr(bfar.Detector(offset=20.0).detect(scan)).startswith("bfar.Detections(")
