@@ -28,5 +28,8 @@ target_link_libraries(bfar_python PRIVATE bfar::detector bfar::io bfar::sim bfar
 # clean, and BFAR_WERROR must not fail on them.
 target_compile_options(bfar_python PRIVATE -Wall -ffp-contract=off)
 
-# The wheel holds bfar/_bfar*.so (this component) and python/bfar/*.py.
-install(TARGETS bfar_python LIBRARY DESTINATION bfar COMPONENT python)
+# The wheel holds bfar/_bfar*.so (this component, which scikit-build-core
+# installs alone) and python/bfar/*. EXCLUDE_FROM_ALL: a plain `cmake
+# --install` of the C++ library (find_package users, tests/consumer) stays
+# without it.
+install(TARGETS bfar_python LIBRARY DESTINATION bfar COMPONENT python EXCLUDE_FROM_ALL)
