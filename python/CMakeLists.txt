@@ -20,7 +20,8 @@ nanobind_add_module(bfar_python NB_STATIC
   src/threshold_math.cpp
   src/io.cpp
   src/odometry.cpp
-  src/simulator.cpp)
+  src/simulator.cpp
+  src/evaluation.cpp)
 set_target_properties(bfar_python PROPERTIES OUTPUT_NAME _bfar)
 target_link_libraries(bfar_python PRIVATE bfar::detector bfar::io bfar::sim bfar::odometry
                                           bfar::eval)

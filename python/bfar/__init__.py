@@ -28,10 +28,13 @@ from ._bfar import (
     Odometry,
     Scan,
     Sequence,
+    ate,
+    kitti_drift,
     pd,
     pfa,
     pfa_ub,
     read_scan,
+    rpe,
     run_odometry,
     scale_for_pfa_ub,
     simulate,
@@ -57,6 +60,7 @@ def backends() -> List[BackendInfo]:
 
 __all__ = [
     "BackendError", "BackendInfo", "ConfigError", "Detections", "Detector", "Error",
-    "FileNotFound", "InputError", "IoError", "Odometry", "Scan", "Sequence", "backends", "pd",
-    "pfa", "pfa_ub", "read_scan", "run_odometry", "scale_for_pfa_ub", "simulate",
+    "FileNotFound", "InputError", "IoError", "Odometry", "Scan", "Sequence", "ate", "backends",
+    "kitti_drift", "pd", "pfa", "pfa_ub", "read_scan", "rpe", "run_odometry", "scale_for_pfa_ub",
+    "simulate",
 ]

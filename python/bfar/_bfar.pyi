@@ -7,6 +7,10 @@ import numpy.typing
 from collections.abc import Sequence as _Sequence
 import os
 import pathlib
+from typing import Annotated
+
+import numpy
+from numpy.typing import NDArray
 
 def pfa_ub(scale: float, *, estimator: str = 'ca', train: int = 20, rank: int | None = None, trim: tuple[int, int] = (0, 0), cells: tuple[int, int] | None = None, convention: str = 'mean') -> float:
     """
@@ -204,6 +208,21 @@ def run_odometry(sequence: str | os.PathLike | Sequence, *, preset: str = 'cfear
 def simulate(scenario: str = 'urban', *, frames: int = 100, seed: int = 1, length_m: float | None = None, speed_mps: float | None = None, first_stamp_us: int | None = None, out: str | os.PathLike | None = None, threads: int = 0, force: bool = False) -> object:
     """
     Simulates a drive (sim/simulator.hpp): scenario urban | highway | open | tunnel. Without `out`: a record with scans (frames, azimuths, bins) uint8, poses (frames, 3) T_{world<-scan} at the sweep's middle, stamps_us (first azimuth), reference_us, resolution_m, length_m, duration_s. With `out`: writes an Oxford-format sequence there (force replaces a non-empty folder) and returns its summary. threads: 0 = BFAR_THREADS or all cores. Releases the GIL.
+    """
+
+def kitti_drift(estimate: Annotated[NDArray[numpy.float64], dict(shape=(None, 3), order='C', device='cpu', writable=False)], ground_truth: Annotated[NDArray[numpy.float64], dict(shape=(None, 3), order='C', device='cpu', writable=False)], *, lengths_m: _Sequence[float] | None = None, step: int = 10) -> object:
+    """
+    KITTI drift of an estimate against its ground truth, both (n, 3) float64 arrays of absolute poses (x, y, yaw), row i the same frame: segments of lengths_m (default 100 to 800 m) along the ground-truth path, one start every `step` frames. Returns segments, trans_err_pct and rot_err_deg_per_100m (None without segments), path_length_m and per_length (one record per length).
+    """
+
+def ate(estimate: Annotated[NDArray[numpy.float64], dict(shape=(None, 3), order='C', device='cpu', writable=False)], ground_truth: Annotated[NDArray[numpy.float64], dict(shape=(None, 3), order='C', device='cpu', writable=False)], *, align: bool = True) -> object:
+    """
+    Absolute trajectory error of (n, 3) pose arrays (x, y, yaw): RMSE of the positions after the least-squares SE(2) alignment (align=False: as given). Returns frames, rmse_m, mean_m, max_m, alignment (x, y, yaw) and errors_m per frame.
+    """
+
+def rpe(estimate: Annotated[NDArray[numpy.float64], dict(shape=(None, 3), order='C', device='cpu', writable=False)], ground_truth: Annotated[NDArray[numpy.float64], dict(shape=(None, 3), order='C', device='cpu', writable=False)], *, delta: int = 1) -> object:
+    """
+    Relative pose error over frame pairs (k, k + delta) of (n, 3) pose arrays: mean, RMSE and worst translation (m, and % of the ground truth's motion) and rotation (degrees), and the per-pair arrays; None when there are fewer than delta + 1 frames.
     """
 
 class Error(Exception): ...

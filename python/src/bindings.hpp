@@ -14,6 +14,7 @@ void bind_threshold_math(nb::module_& m);
 void bind_io(nb::module_& m);
 void bind_odometry(nb::module_& m);
 void bind_simulator(nb::module_& m);
+void bind_evaluation(nb::module_& m);
 
 /// types.SimpleNamespace(**fields): the plain records returned to Python
 /// (odometry steps, run summaries), attribute access without a class each.

@@ -11,4 +11,5 @@ NB_MODULE(_bfar, m) {
   bind_io(m);
   bind_odometry(m);
   bind_simulator(m);
+  bind_evaluation(m);
 }

@@ -1,8 +1,7 @@
 // Odometry and the one-call sequence run with its metrics.
 //
-// OdometryConfig is being restructured (odometry/config.hpp): this file is
-// the only one that touches it, and only through preset(name, dataset) plus
-// two overrides, `detector` and `backend`. Adapt here after that merge.
+// The odometry settings come from a preset (odometry::preset(name, dataset))
+// with two overrides, the detector and the backend (OdometryConfig::features).
 #include <nanobind/stl/filesystem.h>
 #include <nanobind/stl/optional.h>
 #include <nanobind/stl/string.h>
@@ -28,8 +27,8 @@ namespace {
 odometry::OdometryConfig make_config(const std::string& preset, const std::string& dataset,
                                      nb::handle detector, std::optional<std::string> backend) {
   odometry::OdometryConfig config = odometry::preset(preset, dataset);
-  if (!detector.is_none()) config.detector = config_of(detector);
-  if (backend) config.backend = *backend;
+  if (!detector.is_none()) config.features.detector = config_of(detector);
+  if (backend) config.features.backend = *backend;
   odometry::validate(config);
   return config;
 }
