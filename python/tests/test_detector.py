@@ -1,4 +1,5 @@
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -128,6 +129,30 @@ def test_threads_share_nothing_wrong(scan_u8):
     for t in threads:
         t.join()
     assert results == [[True, True]] * 4
+
+
+def test_python_runs_while_a_batch_is_detected(scan_u8):
+    # With the GIL held for the whole call, a Python thread could not take one
+    # step while it runs; released, it keeps counting.
+    det = bfar.Detector(estimator="os", train=20, guard=2, scale=1.0, offset=20.0)
+    stack = np.stack([scan_u8] * 16)
+    ticks, stop = [0], threading.Event()
+
+    def count():
+        while not stop.is_set():
+            ticks[0] += 1
+
+    counter = threading.Thread(target=count)
+    counter.start()
+    try:
+        time.sleep(0.01)
+        before = ticks[0]
+        det.detect_batch(stack, threads=1)
+        during = ticks[0] - before
+    finally:
+        stop.set()
+        counter.join()
+    assert during > 1000, f"only {during} Python steps ran during detection"
 
 
 def test_config_errors_name_the_field():
