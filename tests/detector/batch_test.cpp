@@ -177,7 +177,10 @@ std::vector<DetectorConfig> configs() {
 const OutputRequest kAllOutputs{true, true, true};
 
 bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+  // Empty maps have null data(); memcmp on a null pointer is undefined even
+  // for size 0 (UBSan reports it), so they are compared by size alone.
+  if (a.size() != b.size()) return false;
+  return a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
 }
 
 /// outs[i] must be exactly what a fresh Detector gives on scans[i].
