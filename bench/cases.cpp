@@ -3,6 +3,7 @@
 #include <utility>
 
 #include "bfar/core/error.hpp"
+#include "bfar/core/threshold_math.hpp"
 
 namespace bfar::bench {
 namespace {
@@ -38,6 +39,20 @@ std::vector<Case> make_cases() {
       InputType::f32, 1, "ca-train20-float32");
   add("ca-train20-batch16", "ca-train20, 16 scans per call through BatchDetector",
       bfar_config(EstimatorKind::ca, 20), InputType::u8, 16, "ca-train20");
+  // What users run (odometry's detectors): the paper's BFAR, CA-CFAR in the
+  // power domain, CFEAR's k-strongest filter.
+  DetectorConfig paper = bfar_config(EstimatorKind::ca, 10);
+  paper.domain = Domain::amplitude;
+  add("bfar-paper", "uint8, the paper's BFAR: CA 10 + 2 per side, amplitude, a = 1, b = 20", paper,
+      InputType::u8, 1, "bfar-paper");
+  add("cfar-power", "uint8, CA-CFAR 20 + 2 per side, power domain, Pfa 1e-4", ca_cfar(1e-4),
+      InputType::u8, 1, "cfar-power");
+  DetectorConfig strongest;
+  strongest.detector = DetectorKind::kstrongest;
+  strongest.k = 40;
+  strongest.z_min = 60.0;
+  add("kstrongest", "uint8, CFEAR's k-strongest filter: k = 40, z_min = 60, raw", strongest,
+      InputType::u8, 1, "kstrongest");
   return cases;
 }
 

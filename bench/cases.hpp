@@ -25,7 +25,10 @@ struct Case {
 };
 
 /// ca-train20, ca-train10, os-train20, ca-train20-float32, ca-train20-batch16:
-/// 400 x 3768 scans, BFAR (a = 1, b = 20, raw domain), 2 guard cells per side.
+/// 400 x 3768 scans, BFAR (a = 1, b = 20, raw domain), 2 guard cells per side;
+/// then what odometry users run on the same scans: bfar-paper (CA 10 + 2,
+/// amplitude, a = 1, b = 20), cfar-power (CA 20 + 2, power, Pfa 1e-4) and
+/// kstrongest (k = 40, z_min = 60).
 const std::vector<Case>& all_cases();
 /// Throws ConfigError ("case = <name>: unknown benchmark case; valid: ...").
 const Case& find_case(std::string_view name);

@@ -3,7 +3,9 @@
 // time is compared with.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "bfar/core/detections.hpp"
@@ -18,7 +20,11 @@ namespace bfar::bench {
 /// and takes the mean as the reference kernels do, so on the same input its
 /// detections equal the scalar backend's; OS copies the window and calls
 /// std::nth_element. Implements bfar and cfar with the ca and os estimators in
-/// the raw domain; anything else is a ConfigError. Fills points and the mask.
+/// every domain (amplitude and power: each row's cells through std::pow once,
+/// then the same loops in double, as the public BFAR code does; detections
+/// may then differ from the library's exact fixed-point sums at the threshold)
+/// and kstrongest (sort the candidates of each azimuth); anything else is a
+/// ConfigError. Fills points and the mask.
 class NaiveDetector {
  public:
   explicit NaiveDetector(const DetectorConfig& config);
@@ -27,10 +33,15 @@ class NaiveDetector {
 
  private:
   template <class T>
-  void run(const ScanView<T>& scan, std::vector<T>& window, Detections& out) const;
+  void run(const ScanView<T>& scan, std::vector<T>& window, Detections& out);
+  template <class T, class V>
+  void detect_row(const ScanView<T>& scan, std::size_t a, const V* x, std::vector<V>& window,
+                  Detections& out);
   DetectorConfig config_;
   std::vector<std::uint8_t> window_u8_;
   std::vector<float> window_f32_;
+  std::vector<double> window_f64_, domain_row_;
+  std::vector<std::pair<double, std::ptrdiff_t>> candidates_;  ///< kstrongest: (value, bin)
 };
 
 }  // namespace bfar::bench

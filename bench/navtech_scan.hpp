@@ -19,10 +19,9 @@ inline constexpr std::size_t kBins = 3768;
 /// decaying tail behind them), extended returns (vegetation, parked cars) and
 /// point targets; log-compressed at 0.5 dB per count (count = 20 log10 power,
 /// rounded, clipped to 0..255). At the reference size its statistics are close
-/// to real Oxford scans (docs/architecture.md, *The simulator's radar model*): mean 11.6 (real:
-/// 11.5), 35 % zeros,
-/// 99th percentile 71 (real: 73-76), standard deviation 16.8 (real: 15),
-/// nothing saturated (max 107). Deterministic: the same seed gives the same
+/// to real Oxford scans (docs/architecture.md, *The simulator's radar model*):
+/// mean 11.6 (real: 11.5), 35 % zeros, 99th percentile 71 (real: 73-76),
+/// standard deviation 16.8 (real: 15), nothing saturated (max 107). Deterministic: the same seed gives the same
 /// scan (the random numbers are platform-independent; the math functions are
 /// the C library's).
 ScanU8 make_navtech_scan(std::uint64_t seed, std::size_t azimuths = kAzimuths,

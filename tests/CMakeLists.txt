@@ -65,3 +65,8 @@ foreach(mode find_package add_subdirectory)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
   set_tests_properties(consumer_${mode} PROPERTIES TIMEOUT 900 LABELS consumer)
 endforeach()
+
+# The benchmark's naive peer detects what the library detects.
+if(TARGET bfar_bench)
+  bfar_test(bench_tests SOURCES bench/naive_detector_test.cpp DEPS bfar::bench)
+endif()
