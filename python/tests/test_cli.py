@@ -1,5 +1,6 @@
 """The Python masks equal the C++ command line's (`bfar detect --out-mask`) on
-the same file and options. Needs the CLI: $BFAR_CLI, else build/apps/bfar
+the same file and options, and so does the trajectory of the real Oxford clip
+(`bfar odometry`). Needs the CLI: $BFAR_CLI, else build/apps/bfar
 (scripts/test sets BFAR_CLI); skipped without it."""
 
 import os
@@ -48,3 +49,20 @@ def test_masks_equal_the_cli(tmp_path, scan_u8, kwargs, flags):
                        check=True, capture_output=True)
         want = det.detect(bfar.read_scan(path)).mask
         assert np.array_equal(np.load(mask_file), want), path.name
+
+
+def test_trajectory_equals_the_cli_on_the_real_clip(tmp_path):
+    if not CLI.is_file():
+        pytest.skip(f"no CLI at {CLI} (set BFAR_CLI)")
+    clip = REAL_DATA / "oxford-2019-01-10-14-36-48-clip"
+    if not clip.is_dir():
+        pytest.skip(f"real clip {clip} is absent (see ../shared/data/real/README.md)")
+    subprocess.run([str(CLI), "odometry", str(clip), "--out", str(tmp_path), "--no-plot",
+                    "--quiet"], check=True, capture_output=True)
+    tum = np.loadtxt(next(tmp_path.glob("*/est_tum.txt")))
+    run = bfar.run_odometry(bfar.Sequence(clip), preset="cfear3")
+    assert run.poses.shape[0] == tum.shape[0] == 6
+    # TUM rows: t x y z qx qy qz qw, the yaw in the (qz, qw) pair.
+    yaw = 2.0 * np.arctan2(tum[:, 6], tum[:, 7])
+    assert np.allclose(run.poses[:, :2], tum[:, 1:3], rtol=0, atol=1e-9)
+    assert np.allclose(run.poses[:, 2], yaw, rtol=0, atol=1e-9)
