@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "bfar/core/scan.hpp"
+#include "bfar/io/pose2.hpp"
 #include "bindings.hpp"
 
 namespace bfar::python {
@@ -50,5 +51,8 @@ nb::ndarray<nb::numpy, T> to_numpy(std::vector<T>&& values) {
   const std::size_t n = values.size();
   return to_numpy(std::move(values), {n});
 }
+
+/// A pose as the tuple (x, y, yaw) every binding returns.
+inline nb::tuple pose_tuple(const io::Pose2& p) { return nb::make_tuple(p.x, p.y, p.yaw); }
 
 }  // namespace bfar::python

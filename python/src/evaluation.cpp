@@ -79,7 +79,7 @@ nb::object ate(const PoseArray& estimate, const PoseArray& ground_truth, bool al
   d["rmse_m"] = r.rmse_m;
   d["mean_m"] = r.mean_m;
   d["max_m"] = r.max_m;
-  d["alignment"] = nb::make_tuple(r.alignment.x, r.alignment.y, r.alignment.yaw);
+  d["alignment"] = pose_tuple(r.alignment);
   d["errors_m"] = nb::cast(to_numpy(std::move(r.errors_m)));
   return record(d);
 }

@@ -33,8 +33,6 @@ odometry::OdometryConfig make_config(const std::string& preset, const std::strin
   return config;
 }
 
-nb::tuple pose_tuple(const io::Pose2& p) { return nb::make_tuple(p.x, p.y, p.yaw); }
-
 nb::object step_record(const odometry::OdometryStep& s) {
   nb::dict d;
   d["index"] = s.index;
