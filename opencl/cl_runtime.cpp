@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <exception>
 #include <mutex>
+#include <string>
 
 namespace bfar::opencl {
 namespace {
@@ -43,27 +44,15 @@ Runtime create() {
   return rt;
 }
 
-cl_program build(const Runtime& rt) {
-  cl_int status = CL_SUCCESS;
-  const char* source = kProgramSource;
-  cl_program p = clCreateProgramWithSource(rt.context, 1, &source, nullptr, &status);
-  check(status, "clCreateProgramWithSource");
-  // Contraction is forbidden in the sources (#pragma OPENCL FP_CONTRACT OFF).
-  const std::string options = std::string("-cl-std=CL1.2 -D BFAR_FP64=") + (rt.fp64 ? "1" : "0");
-  g_builds.fetch_add(1, std::memory_order_relaxed);
-  if (clBuildProgram(p, 1, &rt.device.id, options.c_str(), nullptr, nullptr) != CL_SUCCESS)
-    throw BackendError("OpenCL: building the detector program for '" + rt.device.name +
-                       "' failed: " + build_log(p, rt.device.id));
-  return p;
-}
-
 struct Holder {
   std::once_flag once;
   Runtime runtime;
   std::exception_ptr error;
-  std::once_flag program_once;
-  cl_program program = nullptr;
-  std::exception_ptr program_error;
+  // Index 1: the program with the device's fp64 code; 0: built as for a
+  // device without it (BFAR_FP64=0).
+  std::once_flag program_once[2];
+  cl_program program[2] = {nullptr, nullptr};
+  std::exception_ptr program_error[2];
 };
 
 Holder& holder() {
@@ -73,6 +62,27 @@ Holder& holder() {
 }
 
 }  // namespace
+
+cl_program build_program(const Runtime& rt, const char* source, bool fp64,
+                         const std::string& extra_options) {
+  cl_int status = CL_SUCCESS;
+  cl_program p = clCreateProgramWithSource(rt.context, 1, &source, nullptr, &status);
+  check(status, "clCreateProgramWithSource");
+  // Contraction is forbidden in the sources (#pragma OPENCL FP_CONTRACT OFF).
+  std::string options = std::string("-cl-std=CL1.2 -D BFAR_FP64=") + (fp64 ? "1" : "0");
+  if (!extra_options.empty()) options += " " + extra_options;
+  status = clBuildProgram(p, 1, &rt.device.id, options.c_str(), nullptr, nullptr);
+  if (status != CL_SUCCESS) {
+    std::string log = build_log(p, rt.device.id);
+    while (!log.empty() && (log.back() == '\0' || log.back() == '\n')) log.pop_back();
+    clReleaseProgram(p);
+    throw BackendError("OpenCL: building the detector program for '" + rt.device.name + "' (" +
+                       rt.device.platform + ") with options '" + options + "' failed (status " +
+                       std::to_string(status) + "); build log:\n" +
+                       (log.empty() ? std::string("(empty)") : log));
+  }
+  return p;
+}
 
 const Runtime& runtime() {
   Holder& h = holder();
@@ -87,18 +97,20 @@ const Runtime& runtime() {
   return h.runtime;
 }
 
-cl_program program() {
+cl_program program(bool fp64) {
   const Runtime& rt = runtime();
   Holder& h = holder();
-  std::call_once(h.program_once, [&h, &rt] {
+  const int v = fp64 && rt.fp64 ? 1 : 0;
+  std::call_once(h.program_once[v], [&h, &rt, v] {
     try {
-      h.program = build(rt);
+      g_builds.fetch_add(1, std::memory_order_relaxed);
+      h.program[v] = build_program(rt, kProgramSource, v == 1);
     } catch (...) {
-      h.program_error = std::current_exception();
+      h.program_error[v] = std::current_exception();
     }
   });
-  if (h.program_error) std::rethrow_exception(h.program_error);
-  return h.program;
+  if (h.program_error[v]) std::rethrow_exception(h.program_error[v]);
+  return h.program[v];
 }
 
 bool runtime_available(std::string* why) noexcept {

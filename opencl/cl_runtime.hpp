@@ -23,8 +23,18 @@ const Runtime& runtime();
 
 /// The detector program for runtime()'s context, built on the first call
 /// and cached for the life of the process. Throws BackendError with the
-/// build log if it does not compile.
-cl_program program();
+/// build log if it does not compile. `fp64` false gives the program as a
+/// device without cl_khr_fp64 gets it (BFAR_FP64=0; also the result on such
+/// a device whatever is asked), cached separately.
+cl_program program(bool fp64 = true);
+
+/// Builds `source` for rt's device with -cl-std=CL1.2, -D BFAR_FP64=0|1 and
+/// `extra_options`; the caller releases the program. Throws BackendError
+/// naming the device, its platform, the options, the status and the build
+/// log. program() builds kProgramSource with it; tests use it directly to
+/// reach the failure path.
+cl_program build_program(const Runtime& rt, const char* source, bool fp64,
+                         const std::string& extra_options = {});
 
 /// Whether runtime() succeeds; never throws. `why` gets the error otherwise.
 bool runtime_available(std::string* why = nullptr) noexcept;

@@ -71,8 +71,8 @@ void set_arg(cl_kernel k, cl_uint index, const T& value) {
 
 class ClKernel final : public OpenClKernel {
  public:
-  explicit ClKernel(const DetectorConfig& config)
-      : c_(config), rt_(runtime()), tables_(build_u8_tables(config)) {
+  ClKernel(const DetectorConfig& config, bool allow_fp64)
+      : c_(config), rt_(runtime()), fp64_(rt_.fp64 && allow_fp64), tables_(build_u8_tables(config)) {
     try {
       create();
     } catch (...) {
@@ -96,7 +96,7 @@ class ClKernel final : public OpenClKernel {
   }
   void run_batch(std::span<const ScanViewF32> scans, const OutputRequest& request,
                  std::span<Detections> outs) override {
-    if (!rt_.fp64) {
+    if (!fp64_) {
       // No double precision on this device: the host reference keeps results exact.
       for (std::size_t i = 0; i < scans.size(); ++i) scalar_->run(scans[i], request, outs[i]);
       return;
@@ -106,19 +106,27 @@ class ClKernel final : public OpenClKernel {
 
   const Profile& last_profile() const noexcept override { return profile_; }
   std::string device_name() const override { return rt_.device.name; }
-  bool float_on_device() const noexcept override { return rt_.fp64; }
+  bool float_on_device() const noexcept override { return fp64_; }
 
  private:
   void create() {
     cl_int status = CL_SUCCESS;
     queue_ = clCreateCommandQueue(rt_.context, rt_.device.id, CL_QUEUE_PROFILING_ENABLE, &status);
     check(status, "clCreateCommandQueue");
-    const cl_program p = program();
+    const cl_program p = program(fp64_);
     k_u8_ = clCreateKernel(p, "detect_u8", &status);
     check(status, "clCreateKernel(detect_u8)");
-    if (rt_.fp64) {
+    if (tables_.mode == U8Mode::os) {
+      k_os_u8_ = clCreateKernel(p, "os_u8_tiles", &status);
+      check(status, "clCreateKernel(os_u8_tiles)");
+    }
+    if (fp64_) {
       k_f64_ = clCreateKernel(p, "detect_f64", &status);
       check(status, "clCreateKernel(detect_f64)");
+      if (f64_tiles()) {
+        k_f64_tiles_ = clCreateKernel(p, "detect_f64_tiles", &status);
+        check(status, "clCreateKernel(detect_f64_tiles)");
+      }
     }
     // The tables never change for this config: uploaded once.
     const DomainTable& t = domain_table(c_.domain);
@@ -133,7 +141,7 @@ class ClKernel final : public OpenClKernel {
     const bool window_estimator = c_.estimator == EstimatorKind::ca ||
                                   c_.estimator == EstimatorKind::go ||
                                   c_.estimator == EstimatorKind::so;
-    vector_test_ = rt_.fp64 && tables_.mode == U8Mode::limit && window_estimator &&
+    vector_test_ = fp64_ && tables_.mode == U8Mode::limit && window_estimator &&
                    c_.domain == Domain::raw && 2 * 255 * static_cast<long>(c_.train) < 65536;
     const int cells = c_.estimator == EstimatorKind::ca ? 2 * c_.train : c_.train;
     inv_cells_ = reference::mean_factor(t, static_cast<std::size_t>(std::max(cells, 1)));
@@ -143,11 +151,17 @@ class ClKernel final : public OpenClKernel {
       local_mem_bytes_ = static_cast<std::size_t>(local_bytes) / 2;  // headroom for the runtime
   }
 
+  // detect_f64_tiles takes the estimators whose full windows it vectorizes.
+  bool f64_tiles() const {
+    return (c_.detector == DetectorKind::bfar || c_.detector == DetectorKind::cfar) &&
+           c_.estimator != EstimatorKind::tm;
+  }
+
   void release() noexcept {
-    if (k_u8_ != nullptr) clReleaseKernel(k_u8_);
-    if (k_f64_ != nullptr) clReleaseKernel(k_f64_);
+    for (cl_kernel k : {k_u8_, k_os_u8_, k_f64_, k_f64_tiles_})
+      if (k != nullptr) clReleaseKernel(k);
     if (queue_ != nullptr) clReleaseCommandQueue(queue_);
-    k_u8_ = k_f64_ = nullptr;
+    k_u8_ = k_os_u8_ = k_f64_ = k_f64_tiles_ = nullptr;
     queue_ = nullptr;
   }
 
@@ -164,6 +178,7 @@ class ClKernel final : public OpenClKernel {
   std::size_t stage(std::span<const ScanView<T>> scans) {
     row_off_.clear();
     row_info_.clear();
+    max_bins_ = 0;
     scan_cell_.resize(scans.size() + 1);
     scan_row_.resize(scans.size() + 1);
     std::size_t cells = 0;
@@ -182,6 +197,7 @@ class ClKernel final : public OpenClKernel {
         row_info_.push_back(info);
       }
       cells += v.azimuths * v.bins;
+      if (v.azimuths > 0) max_bins_ = std::max(max_bins_, v.bins);
     }
     scan_cell_[scans.size()] = cells;
     scan_row_[scans.size()] = row_off_.size();
@@ -223,6 +239,17 @@ class ClKernel final : public OpenClKernel {
   }
 
   cl_kernel set_args(const ScanViewU8*, cl_mem off, cl_mem info) {
+    if (k_os_u8_ != nullptr) {
+      cl_kernel k = k_os_u8_;
+      set_arg(k, 2, off);
+      set_arg(k, 3, info);
+      set_arg(k, 5, q_.get());
+      set_arg(k, 6, per_n_.get());
+      set_window(k, 7);
+      // os_vector counts a window in uchar lanes.
+      set_arg(k, 10, static_cast<cl_int>(2 * c_.train <= 255 ? 1 : 0));
+      return k;
+    }
     cl_kernel k = k_u8_;
     const cl_mem fixed = fixed_.get(), limit = limit_.get(), q = q_.get(), per_n = per_n_.get();
     set_arg(k, 2, off);
@@ -233,18 +260,14 @@ class ClKernel final : public OpenClKernel {
     set_arg(k, 8, per_n);
     set_arg(k, 9, static_cast<cl_int>(tables_.mode));
     set_arg(k, 10, static_cast<cl_int>(c_.estimator));
-    set_arg(k, 11, static_cast<cl_uint>(c_.train));
-    set_arg(k, 12, static_cast<cl_uint>(c_.guard));
-    set_arg(k, 13, static_cast<cl_uint>(c_.resolved_min_train_cells()));
+    set_window(k, 11);
     set_arg(k, 14, static_cast<cl_int>(tables_.level));
     set_arg(k, 15, static_cast<cl_uint>(c_.k));
     // Raw domain: fixed[x] == x, and 2*train cells of 255 fit in 32 bits.
     set_arg(k, 16, static_cast<cl_int>(c_.domain == Domain::raw ? 1 : 0));
     // The vectorized interior (detect_u8.cl): a per-row prefix sum mod 2^16
     // in local memory, then the reference test in double.
-    std::size_t max_bins = 0;
-    for (const cl_uint4& r : row_info_) max_bins = std::max<std::size_t>(max_bins, r.s[0]);
-    const std::size_t prefix_bytes = (max_bins + 1) * sizeof(cl_ushort);
+    const std::size_t prefix_bytes = (max_bins_ + 1) * sizeof(cl_ushort);
     const bool vector_test = vector_test_ && prefix_bytes <= local_mem_bytes_;
     check(clSetKernelArg(k, 17, vector_test ? prefix_bytes : sizeof(cl_ushort), nullptr),
           "clSetKernelArg(prefix)");
@@ -255,9 +278,21 @@ class ClKernel final : public OpenClKernel {
     return k;
   }
   cl_kernel set_args(const ScanViewF32*, cl_mem off, cl_mem info) {
+    const cl_mem per_n = per_n_.get();
+    if (k_f64_tiles_ != nullptr) {
+      cl_kernel k = k_f64_tiles_;
+      set_arg(k, 3, off);
+      set_arg(k, 4, info);
+      set_arg(k, 6, per_n);
+      set_arg(k, 7, static_cast<cl_int>(c_.detector));
+      set_arg(k, 8, static_cast<cl_int>(c_.estimator));
+      set_window(k, 9);
+      set_arg(k, 12, static_cast<cl_double>(c_.scale));
+      set_arg(k, 13, static_cast<cl_double>(c_.offset));
+      return k;
+    }
     cl_kernel k = k_f64_;
     const bool kstrongest = c_.detector == DetectorKind::kstrongest;
-    const cl_mem per_n = per_n_.get();
     // TM sorts each window in a per-row scratch of 2*train doubles.
     const std::size_t rows = std::max<std::size_t>(row_off_.size(), 1);
     const std::size_t scratch_bytes = c_.uses_estimator() && c_.estimator == EstimatorKind::tm
@@ -276,14 +311,18 @@ class ClKernel final : public OpenClKernel {
     set_arg(k, 8, static_cast<cl_int>(mode));
     set_arg(k, 9, static_cast<cl_int>(c_.detector));
     set_arg(k, 10, static_cast<cl_int>(c_.estimator));
-    set_arg(k, 11, static_cast<cl_uint>(c_.train));
-    set_arg(k, 12, static_cast<cl_uint>(c_.guard));
-    set_arg(k, 13, static_cast<cl_uint>(c_.resolved_min_train_cells()));
+    set_window(k, 11);
     set_arg(k, 14, static_cast<cl_double>(c_.scale));
     set_arg(k, 15, static_cast<cl_double>(c_.offset));
     set_arg(k, 16, static_cast<cl_double>(c_.z_min));
     set_arg(k, 17, static_cast<cl_uint>(c_.k));
     return k;
+  }
+  // The window's train, guard and min_cells, at arguments index .. index + 2 of every kernel.
+  void set_window(cl_kernel k, cl_uint index) const {
+    set_arg(k, index, static_cast<cl_uint>(c_.train));
+    set_arg(k, index + 1, static_cast<cl_uint>(c_.guard));
+    set_arg(k, index + 2, static_cast<cl_uint>(c_.resolved_min_train_cells()));
   }
   static cl_ulong bits(double v) {
     cl_ulong out;
@@ -367,12 +406,7 @@ class ClKernel final : public OpenClKernel {
       if (row1 == row0) continue;
       set_chunk(tag, k, ch.in.get(), kstrongest_f32 ? ch.in_f32.get() : nullptr, ch.mask.get());
       set_arg(k, kRowsArg(tag), static_cast<cl_uint>(row1));
-      // One row per work-group: rows are independent, and small groups let
-      // a CPU device (PoCL) spread them over all its cores.
-      const std::size_t offset = row0, global = row1 - row0, local = kRowsPerGroup;
-      check(clEnqueueNDRangeKernel(queue_, k, 1, &offset, &global, &local, 0, nullptr,
-                                   events.add(Stage::kernel)),
-            "clEnqueueNDRangeKernel");
+      launch(k, row0, row1, events.add(Stage::kernel));
       reads[c] = events.add(Stage::download);
       mask_map[c] = map(ch.mask.get(), CL_MAP_READ, cell1 - cell0, CL_FALSE, reads[c]);
       check(clFlush(queue_), "clFlush");
@@ -397,6 +431,28 @@ class ClKernel final : public OpenClKernel {
     profile_.wall_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     events.account(profile_);
+  }
+
+  // Row kernels: one work item per row, one row per work-group (rows are
+  // independent, and small groups let a CPU device spread them over all its
+  // cores). Tile kernels: dimension 0 the tiles of a row (common.cl: 32
+  // cells for os_u8_tiles, 16 for detect_f64_tiles; padded to whole
+  // work-groups, the extra ones return), dimension 1 the rows.
+  void launch(cl_kernel k, std::size_t row0, std::size_t row1, cl_event* done) {
+    if (k != k_os_u8_ && k != k_f64_tiles_) {
+      const std::size_t offset = row0, global = row1 - row0, local = 1;
+      check(clEnqueueNDRangeKernel(queue_, k, 1, &offset, &global, &local, 0, nullptr, done),
+            "clEnqueueNDRangeKernel");
+      return;
+    }
+    const std::size_t tile = k == k_os_u8_ ? 32 : 16;
+    const std::size_t tiles = (max_bins_ + tile - 1) / tile;
+    const std::size_t offset[2] = {0, row0};
+    const std::size_t global[2] = {(tiles + kTilesPerGroup - 1) / kTilesPerGroup * kTilesPerGroup,
+                                   row1 - row0};
+    const std::size_t local[2] = {kTilesPerGroup, 1};
+    check(clEnqueueNDRangeKernel(queue_, k, 2, offset, global, local, 0, nullptr, done),
+          "clEnqueueNDRangeKernel(tiles)");
   }
 
   void* map(cl_mem buffer, cl_map_flags flags, std::size_t bytes, cl_bool blocking, cl_event* done) {
@@ -450,16 +506,20 @@ class ClKernel final : public OpenClKernel {
     if (request.noise) std::copy(maps_.noise.begin(), maps_.noise.end(), out.noise.begin());
   }
 
-  static constexpr std::size_t kRowsPerGroup = 1;
+  // 16 tiles (256 or 512 cells) per work-group: a row's work-groups fill a
+  // GPU's warps, and are small enough that PoCL still splits a row across cores.
+  static constexpr std::size_t kTilesPerGroup = 16;
 
   DetectorConfig c_;
   const Runtime& rt_;
+  bool fp64_ = false;  ///< the program's fp64 code is used (the device has it, and it is allowed)
   bool vector_test_ = false;       ///< detect_u8 may take the vector interior
   double inv_cells_ = 0;           ///< 1/m of the full-window mean (mean_factor)
   std::size_t local_mem_bytes_ = 0;  ///< the prefix must fit in local memory
   U8Tables tables_;
   cl_command_queue queue_ = nullptr;
-  cl_kernel k_u8_ = nullptr, k_f64_ = nullptr;
+  cl_kernel k_u8_ = nullptr, k_os_u8_ = nullptr, k_f64_ = nullptr, k_f64_tiles_ = nullptr;
+  std::size_t max_bins_ = 0;  ///< longest row of the batch
   DeviceBuffer fixed_, limit_, q_, per_n_;               // tables
   struct Chunk {
     DeviceBuffer in, in_f32, mask;  ///< host-visible, mapped by the host
@@ -506,8 +566,8 @@ const Backend& opencl_backend() {
   return backend;
 }
 
-std::unique_ptr<OpenClKernel> make_opencl_kernel(const DetectorConfig& config) {
-  return std::make_unique<ClKernel>(config);
+std::unique_ptr<OpenClKernel> make_opencl_kernel(const DetectorConfig& config, bool allow_fp64) {
+  return std::make_unique<ClKernel>(config, allow_fp64);
 }
 
 std::vector<PlatformInfo> platforms() {

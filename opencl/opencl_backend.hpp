@@ -63,7 +63,11 @@ class OpenClKernel : public Kernel {
 };
 
 /// A kernel for a valid `config`; throws BackendError when OpenCL is unavailable.
-std::unique_ptr<OpenClKernel> make_opencl_kernel(const DetectorConfig& config);
+/// `allow_fp64` false makes it behave as on a device without cl_khr_fp64 (the
+/// program built with BFAR_FP64=0, float32 scans on the host reference): the
+/// tests' way to that path on a device that has fp64.
+std::unique_ptr<OpenClKernel> make_opencl_kernel(const DetectorConfig& config,
+                                                 bool allow_fp64 = true);
 
 /// Program builds so far in this process (1 after first use: it is cached).
 int program_builds() noexcept;

@@ -1,4 +1,6 @@
-// uint8 scans: one work item per row (scan x azimuth) of a whole batch.
+// uint8 scans. detect_u8: one work item per row (scan x azimuth) of a whole
+// batch, for CA/GO/SO (sliding or prefix sums), TM, fixed and k-strongest;
+// os_u8_tiles: OS, one work item per tile of 32 cells (common.cl).
 //
 // Every test but one is an integer comparison against tables the host built
 // with the reference arithmetic (opencl/cl_tables.cpp), so masks are
@@ -14,23 +16,6 @@
 
 #if BFAR_FP64
 #pragma OPENCL EXTENSION cl_khr_fp64 : enable
-#endif
-
-// Unaligned vector loads and stores. PoCL's vload16/vstore16 go element by
-// element; with clang, a vector typedef of reduced alignment gives a single
-// unaligned move (as clang's own x86 headers do for __m128i_u).
-#if defined(__clang__)
-typedef ushort16 ushort16_u __attribute__((aligned(2)));
-typedef uchar16 uchar16_u __attribute__((aligned(1)));
-#define LOAD16_LOCAL_U16(p) (*(const local ushort16_u*)(p))
-#define STORE16_LOCAL_U16(v, p) (*(local ushort16_u*)(p) = (v))
-#define LOAD16_U8(p) (*(const global uchar16_u*)(p))
-#define STORE16_U8(v, p) (*(global uchar16_u*)(p) = (v))
-#else
-#define LOAD16_LOCAL_U16(p) vload16(0, p)
-#define STORE16_LOCAL_U16(v, p) vstore16(v, 0, p)
-#define LOAD16_U8(p) vload16(0, p)
-#define STORE16_U8(v, p) vstore16(v, 0, p)
 #endif
 
 // Inclusive prefix sum of 16 lanes (mod 2^16). Lane shifts within each
@@ -258,24 +243,6 @@ kernel void detect_u8(global const uchar* in, global uchar* mask, global const u
     return;
   }
 
-  if (mode == MODE_OS) {
-    // The rank-th smallest cell is <= q[x] iff at least rank cells are.
-    for (uint i = g0; i < g1; ++i) {
-      WINDOW(i);
-      const uint n = (le - lb) + (re - rb);
-      const int level_i = q[x[i]];
-      uchar hit = 0;
-      if (n >= min_cells && level_i >= 0) {
-        int count = 0;
-        for (uint j = lb; j < le; ++j) count += (int)x[j] <= level_i;
-        for (uint j = rb; j < re; ++j) count += (int)x[j] <= level_i;
-        hit = count >= per_n[2u * n];
-      }
-      m[i] = hit;
-    }
-    return;
-  }
-
   // MODE_TM: a sliding histogram of the window; the kept cells' exact sum
   // is read off it in ascending order.
   uint histogram[256];
@@ -308,4 +275,95 @@ kernel void detect_u8(global const uchar* in, global uchar* mask, global const u
     }
     m[i] = hit;
   }
+}
+
+// OS, one cell: the rank-th smallest training cell is <= q[x] iff at least
+// rank cells are (q[x] = -1: no estimate lies below x).
+inline uchar os_cell(global const uchar* x, uint i, uint bins, uint train, uint guard,
+                     uint min_cells, global const int* q, global const int* per_n) {
+  uint lb, le, rb, re;
+  WINDOW(i);
+  const uint n = (le - lb) + (re - rb);
+  const int level_i = q[x[i]];
+  if (n < min_cells || level_i < 0) return 0;
+  int count = 0;
+  for (uint j = lb; j < le; ++j) count += (int)x[j] <= level_i;
+  for (uint j = rb; j < re; ++j) count += (int)x[j] <= level_i;
+  return count >= per_n[2u * n];
+}
+
+// OS tiles are 32 cells: one AVX2 register of uchar lanes on PoCL. OpenCL C
+// has no 32-lane vectors; clang's ext_vector_type gives them, other
+// compilers take two uchar16 halves.
+#define OS_TILE 32u
+#if defined(__clang__)
+typedef uchar os_uchar32 __attribute__((ext_vector_type(32)));
+typedef char os_char32 __attribute__((ext_vector_type(32)));
+typedef os_uchar32 os_uchar32_u __attribute__((aligned(1)));
+#define OS_LOAD(as, p) (*(const as os_uchar32_u*)(p))
+#define OS_STORE(v, as, p) (*(as os_uchar32_u*)(p) = (v))
+#define OS_VECTOR os_uchar32
+#define OS_COUNT os_char32
+#define OS_AS_UCHAR(v) __builtin_astype((v), os_uchar32)
+#define OS_HALVES 1u
+#else
+#define OS_LOAD(as, p) vload16(0, p)
+#define OS_STORE(v, as, p) vstore16(v, 0, p)
+#define OS_VECTOR uchar16
+#define OS_COUNT char16
+#define OS_AS_UCHAR(v) as_uchar16(v)
+#define OS_HALVES 2u
+#endif
+
+// OS for the OS_TILE full-window cells at p (p = x + v0): the same count as
+// os_cell, lane by lane, in uchar lanes (2 * train <= 255, checked by the
+// host), stored like store_tile16 (whole tile at once, else only the lanes
+// of [lo, hi)). Each lane's level is gathered from q; a lane with q = -1
+// gets level 0 and is masked off. A comparison is -1 where true.
+inline void os_vector(global const uchar* p, global uchar* m, uint c, uint lo, uint hi, uint v0,
+                      global const int* q, uint train, uint guard, uchar rank) {
+  uchar level_lanes[OS_TILE], ok_lanes[OS_TILE], hit_lanes[OS_TILE];
+  for (uint l = 0; l < OS_TILE; ++l) {
+    const int ql = q[p[l]];
+    level_lanes[l] = (uchar)max(ql, 0);
+    ok_lanes[l] = ql >= 0 ? 1 : 0;
+  }
+  const uint lanes = OS_TILE / OS_HALVES;
+  for (uint h = 0; h < OS_HALVES; ++h) {
+    const OS_VECTOR level = OS_LOAD(private, level_lanes + h * lanes);
+    global const uchar* left = p + h * lanes - guard - train;
+    global const uchar* right = p + h * lanes + guard + 1u;
+    // One count per side, so the two chains of additions overlap.
+    OS_COUNT cl = (OS_COUNT)0, cr = (OS_COUNT)0;
+    for (uint j = 0; j < train; ++j) {
+      cl -= OS_LOAD(global, left + j) <= level;
+      cr -= OS_LOAD(global, right + j) <= level;
+    }
+    const OS_VECTOR hit = OS_AS_UCHAR(OS_AS_UCHAR(cl + cr) >= (OS_VECTOR)rank) &
+                          OS_LOAD(private, ok_lanes + h * lanes);
+    if (lo == c && hi == c + OS_TILE) OS_STORE(hit, global, m + c + h * lanes);
+    else OS_STORE(hit, private, hit_lanes + h * lanes);
+  }
+  if (lo == c && hi == c + OS_TILE) return;
+  for (uint i = lo; i < hi; ++i) m[i] = hit_lanes[i - v0];
+}
+
+// OS on uint8 scans, one work item per tile of OS_TILE cells (common.cl).
+kernel void os_u8_tiles(global const uchar* in, global uchar* mask, global const ulong* row_off,
+                        global const uint4* row_info, uint rows, global const int* q,
+                        global const int* per_n, uint train, uint guard, uint min_cells,
+                        int vector_ok) {
+  const uint r = (uint)get_global_id(1), c = (uint)get_global_id(0) * OS_TILE;
+  if (r >= rows) return;
+  const uint4 info = row_info[r];
+  global const uchar* x = in + row_off[r];
+  global uchar* m = mask + row_off[r];
+  uint a, b, lo, hi, v0;
+  if (!tile_cells(m, info, c, OS_TILE, train + guard, vector_ok != 0, &a, &b, &lo, &hi, &v0))
+    return;
+  const uint bins = info.x;
+  if (lo < hi)
+    os_vector(x + v0, m, c, lo, hi, v0, q, train, guard, (uchar)per_n[2u * 2u * train]);
+  for (uint i = a; i < lo; ++i) m[i] = os_cell(x, i, bins, train, guard, min_cells, q, per_n);
+  for (uint i = hi; i < b; ++i) m[i] = os_cell(x, i, bins, train, guard, min_cells, q, per_n);
 }

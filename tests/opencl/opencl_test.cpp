@@ -18,6 +18,7 @@
 #include "bfar/core/error.hpp"
 #include "bfar/detector/registry.hpp"
 #include "bfar/opencl/cl_devices.hpp"
+#include "bfar/opencl/cl_runtime.hpp"
 #include "bfar/opencl/opencl_backend.hpp"
 
 namespace bfar {
@@ -96,15 +97,18 @@ TEST(OpenClReuse, ProgramBuiltOnceAndBuffersKeptAcrossCalls) {
   DetectorConfig c;
   auto kernel = opencl::make_opencl_kernel(c);
   Detections out;
+  const int before = opencl::program_builds();  // other tests may have built it already
   kernel->run(scan.view(), OutputRequest{true, false, false}, out);
-  EXPECT_EQ(opencl::program_builds(), 1);
+  const int built = opencl::program_builds();
+  EXPECT_LE(built, before + 1);
+  EXPECT_GE(built, 1);
   const long long buffers = opencl::buffer_allocations();
   kernel->run(scan.view(), OutputRequest{true, false, false}, out);
   kernel->run(scan.view(), OutputRequest{true, false, false}, out);
   EXPECT_EQ(opencl::buffer_allocations(), buffers) << "same-size calls must reuse the buffers";
   auto second = opencl::make_opencl_kernel(c);  // another kernel: the cached program
   second->run(scan.view(), OutputRequest{true, false, false}, out);
-  EXPECT_EQ(opencl::program_builds(), 1);
+  EXPECT_EQ(opencl::program_builds(), built);
   EXPECT_GT(kernel->last_profile().kernel_ms, 0.0);
 }
 
@@ -234,10 +238,139 @@ TEST(OpenClBatch, MapsComeFromTheReferenceAndMatchTheOracle) {
   device.detect(scan.view(), actual);
   EXPECT_EQ(actual.mask, expected.mask);
   EXPECT_EQ(actual.points, expected.points);
+  // Sizes first: memcmp over the expected length alone would read past a shorter map.
+  ASSERT_EQ(actual.threshold.size(), expected.threshold.size());
+  ASSERT_EQ(actual.noise.size(), expected.noise.size());
+  ASSERT_FALSE(expected.threshold.empty());
   EXPECT_EQ(0, std::memcmp(actual.threshold.data(), expected.threshold.data(),
                            expected.threshold.size() * sizeof(float)));
   EXPECT_EQ(0, std::memcmp(actual.noise.data(), expected.noise.data(),
                            expected.noise.size() * sizeof(float)));
+}
+
+// The tile kernels (os_u8_tiles, detect_f64_tiles) at every tile position:
+// rows shorter than a tile, one tile, a tile and one cell, with and without
+// a range gate, and windows around the uint8 OS vector's limit (2 * train
+// <= 255: uchar counts) and beyond it (the scalar cells alone).
+TEST(OpenClTiles, EveryTilePositionAndWideWindowsMatchTheOracle) {
+  REQUIRE_DEVICE();
+  std::vector<ScanU8> scans;
+  for (std::size_t bins : {1, 15, 16, 17, 47, 300, 700}) scans.push_back(test::navtech_like(3, bins, bins));
+  scans.push_back(test::random_u8(2, 600, 8, 0, 3));  // many ties
+  std::size_t configs = 0;
+  for (int train : {1, 5, 20, 127, 128, 200})
+    for (auto estimator : {EstimatorKind::ca, EstimatorKind::go, EstimatorKind::so,
+                           EstimatorKind::os})
+      for (bool gated : {false, true}) {
+        DetectorConfig c;
+        c.estimator = estimator;
+        c.train = train;
+        c.guard = train % 3;
+        c.rank = std::max(1, (3 * train) / 2);
+        c.min_train_cells = std::max(1, train / 2);
+        c.scale = 1.05;
+        c.offset = 3.0;
+        if (gated) {
+          c.min_range_m = 0.2;
+          c.max_range_m = 15.0;
+        }
+        ++configs;
+        auto kernel = opencl::make_opencl_kernel(c);
+        Detector oracle(c, scalar_backend(), OutputRequest{true, false, false});
+        for (const ScanU8& u : scans) {
+          Detections expected, actual;
+          oracle.detect(u.view(), expected);
+          kernel->run(u.view(), OutputRequest{true, false, false}, actual);
+          ASSERT_EQ(actual.mask, expected.mask) << describe(c) << " bins " << u.bins;
+          // The same cells as float32 (exact small integers plus a quarter):
+          // the float path sums in the reference order, so no cell may differ.
+          ScanF32 f = ScanF32::zeros(u.azimuths, u.bins);
+          for (std::size_t i = 0; i < f.data.size(); ++i)
+            f.data[i] = static_cast<float>(u.data[i]) + 0.25f * static_cast<float>(i % 4);
+          oracle.detect(f.view(), expected);
+          kernel->run(f.view(), OutputRequest{true, false, false}, actual);
+          ASSERT_EQ(actual.mask, expected.mask) << "float32 " << describe(c) << " bins " << u.bins;
+        }
+      }
+  EXPECT_EQ(configs, 48u);
+}
+
+// An OpenCL program that does not build: the error names the device, the
+// options and the compiler's log (here reached with a broken source and an
+// unknown option through build_program, the seam program() uses).
+TEST(OpenClBuild, AFailedBuildNamesTheDeviceOptionsAndBuildLog) {
+  REQUIRE_DEVICE();
+  const opencl::Runtime& rt = opencl::runtime();
+  // The error of a build that must fail.
+  const auto failure = [&rt](const char* source, const std::string& options) {
+    try {
+      cl_program p = opencl::build_program(rt, source, false, options);
+      clReleaseProgram(p);
+    } catch (const BackendError& e) {
+      return std::string(e.what());
+    }
+    ADD_FAILURE() << "built: options '" << options << "'";
+    return std::string();
+  };
+  const std::string source_error = failure(
+      "kernel void broken(global int* p) { p[0] = bfar_undeclared_name; }\n", "");
+  EXPECT_NE(source_error.find("'" + rt.device.name + "'"), std::string::npos) << source_error;
+  EXPECT_NE(source_error.find("-D BFAR_FP64=0"), std::string::npos) << source_error;
+  EXPECT_NE(source_error.find("build log:"), std::string::npos) << source_error;
+  EXPECT_NE(source_error.find("bfar_undeclared_name"), std::string::npos)
+      << "no compiler log: " << source_error;
+  const std::string option_error = failure(opencl::kProgramSource, "-bfar-no-such-option");
+  EXPECT_NE(option_error.find("'" + rt.device.name + "'"), std::string::npos) << option_error;
+  EXPECT_NE(option_error.find("-bfar-no-such-option"), std::string::npos) << option_error;
+}
+
+// The program as a device without cl_khr_fp64 gets it (BFAR_FP64=0) compiles
+// and holds the uint8 kernels only.
+TEST(OpenClNoFp64, TheProgramWithoutFp64HasTheUint8KernelsOnly) {
+  REQUIRE_DEVICE();
+  const cl_program p = opencl::program(false);
+  for (const char* name : {"detect_u8", "os_u8_tiles", "detect_f64", "detect_f64_tiles"}) {
+    cl_int status = CL_SUCCESS;
+    cl_kernel k = clCreateKernel(p, name, &status);
+    const bool needs_fp64 = std::string(name).find("f64") != std::string::npos;
+    EXPECT_EQ(status == CL_SUCCESS, !needs_fp64) << name << ": status " << status;
+    if (k != nullptr) clReleaseKernel(k);
+  }
+}
+
+// The no-fp64 host path: float32 scans go to the scalar reference (so they
+// equal the oracle exactly) and uint8 scans stay on the device, bit-identical,
+// without the double-precision interior of detect_u8.
+TEST(OpenClNoFp64, FloatOnTheHostAndUint8OnTheDeviceBothExact) {
+  REQUIRE_DEVICE();
+  const auto u8 = batch_scans();
+  std::vector<ScanF32> f32;
+  for (const ScanU8& s : u8) {
+    ScanF32 f = ScanF32::zeros(s.azimuths, s.bins);
+    f.valid = s.valid;
+    for (std::size_t i = 0; i < f.data.size(); ++i) f.data[i] = 0.5f * static_cast<float>(s.data[i]) + 0.1f;
+    f32.push_back(std::move(f));
+  }
+  for (const DetectorConfig& c : batch_configs()) {
+    auto kernel = opencl::make_opencl_kernel(c, false);
+    EXPECT_FALSE(kernel->float_on_device());
+    Detector oracle(c, scalar_backend(), OutputRequest{true, false, false});
+    for (std::size_t s = 0; s < u8.size(); ++s) {
+      Detections expected, actual;
+      oracle.detect(u8[s].view(), expected);
+      kernel->run(u8[s].view(), OutputRequest{true, false, false}, actual);
+      ASSERT_EQ(actual.mask, expected.mask) << describe(c) << " scan " << s;
+      ASSERT_EQ(actual.points, expected.points) << describe(c) << " scan " << s;
+      oracle.detect(f32[s].view(), expected);
+      kernel->run(f32[s].view(), OutputRequest{true, false, false}, actual);
+      ASSERT_EQ(actual.mask, expected.mask) << "float32 " << describe(c) << " scan " << s;
+      ASSERT_EQ(actual.points, expected.points) << "float32 " << describe(c) << " scan " << s;
+    }
+  }
+  // With fp64 allowed, the same device runs float32 itself (CI's PoCL has it).
+  if (opencl::runtime().fp64) {
+    EXPECT_TRUE(opencl::make_opencl_kernel(DetectorConfig{})->float_on_device());
+  }
 }
 
 // Not a pass/fail check: prints the launch and transfer overheads seen by
