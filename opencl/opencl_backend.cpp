@@ -134,6 +134,7 @@ class ClKernel final : public OpenClKernel {
     upload_once(limit_, tables_.limit.data(), tables_.limit.size() * sizeof(std::uint64_t));
     upload_once(q_, tables_.q.data(), tables_.q.size() * sizeof(std::int32_t));
     upload_once(per_n_, tables_.per_n.data(), tables_.per_n.size() * sizeof(std::int32_t));
+    if (tables_.mode == U8Mode::os) os_levels();
     scalar_ = scalar_backend().make_kernel(c_);
     // The vector interior of detect_u8 needs: double on the device, v(x) = x
     // (raw domain), and CA's 2*train cells of 255 below 2^16, so that window
@@ -149,6 +150,24 @@ class ClKernel final : public OpenClKernel {
     if (clGetDeviceInfo(rt_.device.id, CL_DEVICE_LOCAL_MEM_SIZE, sizeof local_bytes, &local_bytes,
                         nullptr) == CL_SUCCESS)
       local_mem_bytes_ = static_cast<std::size_t>(local_bytes) / 2;  // headroom for the runtime
+  }
+
+  // OS levels for os_vector: level8[x] = max(q[x], 0) and never_max, the
+  // largest x with q[x] = -1 (-1 if none). The vector masks x <= never_max,
+  // which is exact when q = -1 on a prefix of x only (q is nondecreasing in
+  // x); otherwise the cells go through os_cell.
+  void os_levels() {
+    std::array<std::uint8_t, 256> level8{};
+    never_max_ = -1;
+    for (int x = 0; x < 256; ++x) {
+      const std::int32_t q = tables_.q[static_cast<std::size_t>(x)];
+      level8[static_cast<std::size_t>(x)] = static_cast<std::uint8_t>(std::max(q, 0));
+      if (q < 0) never_max_ = x;
+    }
+    os_levels_ok_ = true;
+    for (int x = 0; x <= never_max_; ++x)
+      os_levels_ok_ = os_levels_ok_ && tables_.q[static_cast<std::size_t>(x)] < 0;
+    upload_once(level8_, level8.data(), level8.size());
   }
 
   // detect_f64_tiles takes the estimators whose full windows it vectorizes.
@@ -246,8 +265,10 @@ class ClKernel final : public OpenClKernel {
       set_arg(k, 5, q_.get());
       set_arg(k, 6, per_n_.get());
       set_window(k, 7);
-      // os_vector counts a window in uchar lanes.
-      set_arg(k, 10, static_cast<cl_int>(2 * c_.train <= 255 ? 1 : 0));
+      // os_vector counts a window in uchar lanes, and masks q = -1 by never_max.
+      set_arg(k, 10, static_cast<cl_int>(2 * c_.train <= 255 && os_levels_ok_ ? 1 : 0));
+      set_arg(k, 11, level8_.get());
+      set_arg(k, 12, static_cast<cl_int>(never_max_));
       return k;
     }
     cl_kernel k = k_u8_;
@@ -520,6 +541,9 @@ class ClKernel final : public OpenClKernel {
   cl_command_queue queue_ = nullptr;
   cl_kernel k_u8_ = nullptr, k_os_u8_ = nullptr, k_f64_ = nullptr, k_f64_tiles_ = nullptr;
   std::size_t max_bins_ = 0;  ///< longest row of the batch
+  DeviceBuffer level8_;       ///< OS: max(q, 0) as bytes
+  int never_max_ = -1;        ///< OS: the largest x with q[x] = -1
+  bool os_levels_ok_ = false;  ///< OS: q = -1 exactly on x <= never_max_
   DeviceBuffer fixed_, limit_, q_, per_n_;               // tables
   struct Chunk {
     DeviceBuffer in, in_f32, mask;  ///< host-visible, mapped by the host

@@ -318,16 +318,14 @@ typedef os_uchar32 os_uchar32_u __attribute__((aligned(1)));
 // OS for the OS_TILE full-window cells at p (p = x + v0): the same count as
 // os_cell, lane by lane, in uchar lanes (2 * train <= 255, checked by the
 // host), stored like store_tile16 (whole tile at once, else only the lanes
-// of [lo, hi)). Each lane's level is gathered from q; a lane with q = -1
-// gets level 0 and is masked off. A comparison is -1 where true.
+// of [lo, hi)). Each lane's level is gathered from level8 = max(q, 0); q is
+// -1 exactly for x <= never_max (q is nondecreasing: the host checks), so
+// those lanes are masked off by one comparison. A comparison is -1 where true.
 inline void os_vector(global const uchar* p, global uchar* m, uint c, uint lo, uint hi, uint v0,
-                      global const int* q, uint train, uint guard, uchar rank) {
-  uchar level_lanes[OS_TILE], ok_lanes[OS_TILE], hit_lanes[OS_TILE];
-  for (uint l = 0; l < OS_TILE; ++l) {
-    const int ql = q[p[l]];
-    level_lanes[l] = (uchar)max(ql, 0);
-    ok_lanes[l] = ql >= 0 ? 1 : 0;
-  }
+                      global const uchar* level8, int never_max, uint train, uint guard,
+                      uchar rank) {
+  uchar level_lanes[OS_TILE], hit_lanes[OS_TILE];
+  for (uint l = 0; l < OS_TILE; ++l) level_lanes[l] = level8[p[l]];
   const uint lanes = OS_TILE / OS_HALVES;
   for (uint h = 0; h < OS_HALVES; ++h) {
     const OS_VECTOR level = OS_LOAD(private, level_lanes + h * lanes);
@@ -339,8 +337,9 @@ inline void os_vector(global const uchar* p, global uchar* m, uint c, uint lo, u
       cl -= OS_LOAD(global, left + j) <= level;
       cr -= OS_LOAD(global, right + j) <= level;
     }
-    const OS_VECTOR hit = OS_AS_UCHAR(OS_AS_UCHAR(cl + cr) >= (OS_VECTOR)rank) &
-                          OS_LOAD(private, ok_lanes + h * lanes);
+    const OS_VECTOR cut = OS_LOAD(global, p + h * lanes);
+    OS_VECTOR hit = OS_AS_UCHAR(OS_AS_UCHAR(cl + cr) >= (OS_VECTOR)rank) & (OS_VECTOR)1;
+    if (never_max >= 0) hit &= OS_AS_UCHAR(cut > (OS_VECTOR)(uchar)never_max);
     if (lo == c && hi == c + OS_TILE) OS_STORE(hit, global, m + c + h * lanes);
     else OS_STORE(hit, private, hit_lanes + h * lanes);
   }
@@ -352,7 +351,7 @@ inline void os_vector(global const uchar* p, global uchar* m, uint c, uint lo, u
 kernel void os_u8_tiles(global const uchar* in, global uchar* mask, global const ulong* row_off,
                         global const uint4* row_info, uint rows, global const int* q,
                         global const int* per_n, uint train, uint guard, uint min_cells,
-                        int vector_ok) {
+                        int vector_ok, global const uchar* level8, int never_max) {
   const uint r = (uint)get_global_id(1), c = (uint)get_global_id(0) * OS_TILE;
   if (r >= rows) return;
   const uint4 info = row_info[r];
@@ -363,7 +362,8 @@ kernel void os_u8_tiles(global const uchar* in, global uchar* mask, global const
     return;
   const uint bins = info.x;
   if (lo < hi)
-    os_vector(x + v0, m, c, lo, hi, v0, q, train, guard, (uchar)per_n[2u * 2u * train]);
+    os_vector(x + v0, m, c, lo, hi, v0, level8, never_max, train, guard,
+              (uchar)per_n[2u * 2u * train]);
   for (uint i = a; i < lo; ++i) m[i] = os_cell(x, i, bins, train, guard, min_cells, q, per_n);
   for (uint i = hi; i < b; ++i) m[i] = os_cell(x, i, bins, train, guard, min_cells, q, per_n);
 }
