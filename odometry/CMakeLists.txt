@@ -13,6 +13,7 @@ bfar_library(odometry SOURCES
   odometry.cpp
   registration.cpp
   robust_loss.cpp
+  scan_faults.cpp
   se2.cpp
   spatial_hash.cpp
   surface_points.cpp
@@ -22,6 +23,7 @@ bfar_library(odometry SOURCES
   keyframes.hpp
   odometry.hpp
   registration.hpp
+  scan_faults.hpp
   se2.hpp
   spatial_hash.hpp
   surface_points.hpp

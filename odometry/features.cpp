@@ -84,6 +84,8 @@ void FrameFeatures::clear() noexcept {
   detections = 0;
   detect_ms = 0.0;
   points_ms = 0.0;
+  faults = {};
+  content_hash = 0;
 }
 
 template <class T>
@@ -104,6 +106,7 @@ void features_from_detections(const ScanView<T>& scan, const Detections& detecti
     throw;
   }
   out.stamp_us = stamp_us;
+  out.faults = find_scan_faults(scan, out.content_hash);
   out.detections = detections.count();
   out.points.reserve(detections.count());
   const double sign = settings.reverse_sweep ? -1.0 : 1.0;

@@ -59,6 +59,7 @@
 #include "bfar/detector/detector.hpp"
 #include "bfar/core/scan.hpp"
 #include "bfar/odometry/config.hpp"
+#include "bfar/odometry/scan_faults.hpp"
 
 namespace bfar::odometry {
 
@@ -83,6 +84,9 @@ struct FrameFeatures {
   std::size_t detections = 0;        ///< detections before the range filter
   double detect_ms = 0.0;  ///< time spent in the detector (0 if detections were given)
   double points_ms = 0.0;  ///< time spent making points
+  /// What find_scan_faults found (scan_faults.hpp; duplicate is left to Odometry).
+  ScanFaults faults;
+  std::uint64_t content_hash = 0;  ///< of the scan's cells, for the duplicate check (0: none)
 
   /// Empties everything, keeping capacity.
   void clear() noexcept;

@@ -59,6 +59,7 @@ void Odometry::reset() noexcept {
   scans_ = 0;
   last_stamp_us_ = 0;
   last_reference_us_ = 0;
+  last_content_hash_ = 0;
   pose_ = io::Pose2::identity();
   velocity_ = {};
   velocity_known_ = false;
@@ -100,6 +101,10 @@ OdometryStep Odometry::process(const FrameFeatures& features) {
   step.points = features.points.size();
   step.timings.detect_ms = features.detect_ms;
   step.timings.points_ms = features.points_ms;
+  step.faults = features.faults;
+  // Hand-made features carry no hash (0): no duplicate check for them.
+  step.faults.duplicate =
+      scans_ > 0 && features.content_hash != 0 && features.content_hash == last_content_hash_;
 
   // 1. Constant-velocity prediction from the last pose.
   // Poses and the velocity refer to each sweep's middle (features.hpp).
@@ -121,10 +126,12 @@ OdometryStep Odometry::process(const FrameFeatures& features) {
   step.timings.surface_ms = laps.lap();
 
   // 4. Registration against the keyframe window, from the prediction.
+  // A flagged scan is registered once from the prediction, for its
+  // diagnostics only (accept() does not use the result).
   if (keyframes_.empty()) {
     step.registration.pose = prediction;
     step.registration.status = RegistrationStatus::no_keyframes;
-  } else if (!velocity_known_) {
+  } else if (!velocity_known_ && !step.faults.any()) {
     step.registration = startup_align(prediction, dt);
   } else {
     step.registration = registration_.align(surface_, keyframes_, prediction, config_.registration);
@@ -166,7 +173,8 @@ RegistrationResult Odometry::startup_align(const io::Pose2& prediction, double d
 
 bool Odometry::needs_startup_deskew(const OdometryStep& step,
                                     const FrameFeatures& features) const noexcept {
-  return !velocity_known_ && config_.features.motion_compensation && features.timed &&
+  return !velocity_known_ && !step.faults.any() && config_.features.motion_compensation &&
+         features.timed &&
          startup_features_.timed && keyframes_.size() == 1 && step.registration.converged &&
          finite(step.registration.pose);
 }
@@ -209,10 +217,11 @@ void Odometry::startup_deskew(OdometryStep& step, const FrameFeatures& features,
 
 void Odometry::accept(OdometryStep& step, const FrameFeatures& features,
                       const io::Pose2& prediction, double dt) {
-  const bool registered = step.registration.converged && finite(step.registration.pose);
+  const bool registered =
+      !step.faults.any() && step.registration.converged && finite(step.registration.pose);
   const bool enough =
       surface_.size() >= static_cast<std::size_t>(config_.registration.min_surface_points);
-  const bool first_keyframe = keyframes_.empty() && enough;
+  const bool first_keyframe = keyframes_.empty() && enough && !step.faults.any();
   step.pose = registered ? step.registration.pose : prediction;
   step.degenerate = !registered && !first_keyframe;
   step.relative = scans_ > 0 ? io::between(pose_, step.pose) : io::Pose2{};
@@ -233,6 +242,7 @@ void Odometry::accept(OdometryStep& step, const FrameFeatures& features,
   pose_ = step.pose;
   last_stamp_us_ = step.stamp_us;
   last_reference_us_ = step.reference_us;
+  last_content_hash_ = features.content_hash;
   ++scans_;
 }
 

@@ -28,6 +28,12 @@
 //     convergence, solver failure, NaN): T_{world<-i} = T_pred, flagged
 //     `degenerate`, xi and the keyframes unchanged, so the next good scan
 //     registers from the prediction and the pipeline recovers.
+// A scan flagged by its faults (scan_faults.hpp: blank, saturated, mostly
+// invalid, azimuths out of order, or a duplicate of the previous scan) is
+// registered once from T_pred for its diagnostics, but the result is not
+// used: its pose is T_pred, flagged `degenerate`, with `faults` saying why;
+// it never becomes a keyframe and leaves xi unchanged, so the next good scan
+// registers from the prediction as after any failure.
 // The first scan defines the world frame (identity pose) and becomes the
 // first keyframe when it has at least min_surface_points surface points.
 // Until a keyframe exists, each scan's pose is the prediction (status
@@ -55,6 +61,7 @@
 #include "bfar/odometry/features.hpp"
 #include "bfar/odometry/keyframes.hpp"
 #include "bfar/odometry/registration.hpp"
+#include "bfar/odometry/scan_faults.hpp"
 #include "bfar/odometry/se2.hpp"
 #include "bfar/odometry/surface_points.hpp"
 
@@ -95,6 +102,8 @@ struct OdometryStep {
   /// No registration result was used: pose is the constant-velocity prediction.
   bool degenerate = false;
   bool keyframe = false;       ///< this scan became a keyframe
+  /// What is wrong with the scan (none set: nothing found); any() implies degenerate.
+  ScanFaults faults;
   RegistrationResult registration;  ///< diagnostics (status no_keyframes on the first scan)
   std::size_t points = 0;          ///< points after the range filter
   std::size_t surface_points = 0;
@@ -151,6 +160,7 @@ class Odometry {
   std::size_t scans_ = 0;
   std::int64_t last_stamp_us_ = 0;
   std::int64_t last_reference_us_ = 0;
+  std::uint64_t last_content_hash_ = 0;  // the previous scan's, for ScanFaults::duplicate
   io::Pose2 pose_;
   Twist2 velocity_;
   /// False until a registration (or set_velocity) gave a velocity.

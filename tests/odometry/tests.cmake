@@ -4,5 +4,5 @@ bfar_test(odometry_tests
   SOURCES odometry/config_test.cpp odometry/se2_test.cpp odometry/spatial_hash_test.cpp
           odometry/costs_test.cpp odometry/surface_points_test.cpp
           odometry/features_test.cpp odometry/motion_compensation_test.cpp
-          odometry/keyframes_test.cpp odometry/odometry_test.cpp
+          odometry/keyframes_test.cpp odometry/odometry_test.cpp odometry/scan_faults_test.cpp
   DEPS bfar::odometry)

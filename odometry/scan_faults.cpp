@@ -1,0 +1,116 @@
+#include "bfar/odometry/scan_faults.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <numbers>
+#include <type_traits>
+
+namespace bfar::odometry {
+
+namespace {
+
+// 64-bit FNV-1a over 8-byte words, then a final avalanche (splitmix64's):
+// cheap next to detection and enough to tell two recorded sweeps apart.
+struct Hash64 {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  void add(std::uint64_t word) noexcept { h = (h ^ word) * 0x100000001b3ull; }
+  void add_bytes(const unsigned char* p, std::size_t n) noexcept {
+    std::size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+      std::uint64_t w;
+      std::memcpy(&w, p + i, 8);
+      add(w);
+    }
+    std::uint64_t tail = 0;
+    std::memcpy(&tail, p + i, n - i);
+    add(tail ^ (static_cast<std::uint64_t>(n - i) << 56));
+  }
+  std::uint64_t value() const noexcept {
+    std::uint64_t z = h + 0x9e3779b97f4a7c15ull;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+  }
+};
+
+// Too many steps against the sweep's direction, among the nonzero ones. Angles
+// advance one way, either (the preset's sweep direction), wrapping once;
+// stamps only forward.
+template <class Step>
+bool out_of_order(std::size_t n, bool either_way, Step step) noexcept {
+  std::size_t up = 0, down = 0;
+  for (std::size_t a = 1; a < n; ++a) {
+    const double d = step(a);
+    up += d > 0.0;
+    down += d < 0.0;
+  }
+  const std::size_t against = either_way && up < down ? up : down;
+  return static_cast<double>(against) > kOutOfOrderFraction * static_cast<double>(n);
+}
+
+double wrapped(double d) noexcept {
+  constexpr double two_pi = 2.0 * std::numbers::pi;
+  d = std::fmod(d, two_pi);
+  if (d > std::numbers::pi) d -= two_pi;
+  if (d <= -std::numbers::pi) d += two_pi;
+  return d;
+}
+
+}  // namespace
+
+std::string ScanFaults::names() const {
+  std::string s;
+  const auto add = [&](bool set, const char* name) {
+    if (!set) return;
+    if (!s.empty()) s += ',';
+    s += name;
+  };
+  add(blank, "blank");
+  add(saturated, "saturated");
+  add(invalid_azimuths, "invalid_azimuths");
+  add(azimuth_order, "azimuth_order");
+  add(duplicate, "duplicate");
+  return s;
+}
+
+template <class T>
+ScanFaults find_scan_faults(const ScanView<T>& scan, std::uint64_t& content_hash) noexcept {
+  ScanFaults f;
+  Hash64 hash;
+  hash.add(scan.azimuths);
+  hash.add(scan.bins);
+  const std::size_t cells = scan.azimuths * scan.bins;
+  std::size_t full = 0;
+  bool constant = cells > 0;
+  const T first = cells > 0 ? scan.row(0)[0] : T{};
+  for (std::size_t a = 0; a < scan.azimuths; ++a) {
+    const T* row = scan.row(a);
+    hash.add_bytes(reinterpret_cast<const unsigned char*>(row), scan.bins * sizeof(T));
+    for (std::size_t b = 0; b < scan.bins; ++b) {
+      constant &= row[b] == first;
+      if constexpr (std::is_same_v<T, std::uint8_t>) full += row[b] == 255;
+    }
+  }
+  content_hash = hash.value() | 1;  // never 0, which FrameFeatures keeps for "not hashed"
+  f.blank = constant;
+  f.saturated = cells > 0 && static_cast<double>(full) >=
+                                 kSaturatedFraction * static_cast<double>(cells);
+  std::size_t invalid = 0;
+  for (const std::uint8_t v : scan.valid) invalid += v == 0;
+  f.invalid_azimuths = scan.azimuths > 0 && static_cast<double>(invalid) >=
+                                               kInvalidAzimuthFraction *
+                                                   static_cast<double>(scan.azimuths);
+  const auto& angles = scan.angles_rad;
+  const auto& stamps = scan.timestamps_us;
+  f.azimuth_order =
+      out_of_order(angles.size(), true, [&](std::size_t a) { return wrapped(angles[a] - angles[a - 1]); }) ||
+      out_of_order(stamps.size(), false,
+                   [&](std::size_t a) { return static_cast<double>(stamps[a] - stamps[a - 1]); });
+  return f;
+}
+
+template ScanFaults find_scan_faults(const ScanViewU8&, std::uint64_t&) noexcept;
+template ScanFaults find_scan_faults(const ScanViewF32&, std::uint64_t&) noexcept;
+
+}  // namespace bfar::odometry
