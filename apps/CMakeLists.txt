@@ -25,6 +25,7 @@ add_executable(bfar
   experiments_plan.cpp
   experiments_report.cpp
   experiments_text.cpp
+  interrupt.cpp
   odometry_outputs.cpp
   odometry_preset.cpp
   progress.cpp

@@ -26,6 +26,7 @@
 #include "bfar/apps/cli_errors.hpp"
 #include "bfar/apps/commands.hpp"
 #include "bfar/apps/detector_options.hpp"
+#include "bfar/apps/interrupt.hpp"
 #include "bfar/apps/odometry_preset.hpp"
 #include "bfar/apps/simulated_sequences.hpp"
 #include "bfar/apps/odometry_outputs.hpp"
@@ -60,6 +61,7 @@ struct OdometryCommand {
   bool skip_bad = false;
   std::optional<std::size_t> frames;
   std::vector<std::string> scenarios = {"urban", "highway", "open"};
+  double length_m = kBenchmarkLengthM;
   int step = 10;
   std::vector<double> lengths;
 };
@@ -94,6 +96,7 @@ void execute(std::vector<Run*>& runs, const OdometryCommand& cmd,
     if (cmd.frames) options.end = std::min(*cmd.frames, run.sequence->size());
     options.evaluation = evaluation;
     options.progress = [&](std::size_t, std::size_t) { progress.advance(); };
+    options.cancelled = [] { return interrupted(); };
   }
   eval::run_batch(batch, cmd.threads);
   for (std::size_t i = 0; i < runs.size(); ++i) runs[i]->result = std::move(batch[i].result);
@@ -146,6 +149,8 @@ nlohmann::json run_json(const Run& run) {
           {"hz", r.hz},
           {"wall_s", r.wall_s},
           {"degenerate", r.degenerate},
+          {"flagged", r.flagged.size()},
+          {"interrupted", r.cancelled},
           {"detections_per_scan", r.mean_detections},
           {"stage_ms", stages}};
 }
@@ -272,6 +277,8 @@ void run_datasets(const OdometryCommand& cmd, const CLI::App& sub) {
     todo.push_back(&r);
     total += frames_of(r, cmd);
   }
+  if (!cmd.out.empty()) check_output_folder(cmd.out);  // fail now, not after the run
+  InterruptGuard guard;
   {
     Progress progress("odometry", total, !cmd.json && !cmd.quiet);
     execute(todo, cmd, evaluation, progress);
@@ -282,14 +289,27 @@ void run_datasets(const OdometryCommand& cmd, const CLI::App& sub) {
     nlohmann::json j = {{"runs", nlohmann::json::array()}};
     for (const Run* r : done) j["runs"].push_back(run_json(*r));
     std::cout << j.dump(2) << "\n";
-    return;
+  } else {
+    print_table(done, std::cout);
+    for (const Run* r : done) {
+      if (!r->result.skipped.empty())
+        std::cout << r->sequence_name << ": skipped " << r->result.skipped.size()
+                  << " unreadable scan(s), first: " << r->result.skipped.front().reason << "\n";
+      if (!r->result.flagged.empty())
+        std::cout << r->sequence_name << ": " << r->result.flagged.size()
+                  << " scan(s) flagged and not registered, first: scan "
+                  << r->result.flagged.front().index << " ("
+                  << r->result.flagged.front().faults.names() << ")\n";
+    }
+    if (!cmd.out.empty()) std::cout << "outputs in " << cmd.out << "\n";
   }
-  print_table(done, std::cout);
-  for (const Run* r : done)
-    if (!r->result.skipped.empty())
-      std::cout << r->sequence_name << ": skipped " << r->result.skipped.size()
-                << " unreadable scan(s), first: " << r->result.skipped.front().reason << "\n";
-  if (!cmd.out.empty()) std::cout << "outputs in " << cmd.out << "\n";
+  std::size_t processed = 0;
+  for (const Run* r : done) processed += r->result.frames;
+  if (interrupted())
+    throw Interrupted("interrupted: stopped after " + std::to_string(processed) + " of " +
+                      std::to_string(total) + " scans" +
+                      (cmd.out.empty() ? std::string()
+                                       : "; the outputs in " + cmd.out + " hold those scans"));
 }
 
 // A finished protocol run as the table, the JSON and the outputs take it.
@@ -365,7 +385,7 @@ void run_benchmark(const OdometryCommand& cmd) {
   std::vector<eval::BenchmarkSequence> named;
   for (auto s : scenarios) {
     sequences.push_back(std::make_unique<io::Sequence>(
-        io::Sequence::open(benchmark_sequence(cache, s, cmd.threads, cmd.json || cmd.quiet))));
+        io::Sequence::open(benchmark_sequence(cache, s, cmd.threads, cmd.json || cmd.quiet, cmd.length_m))));
     named.push_back({std::string(sim::scenario_name(s)), sequences.back().get()});
   }
 
@@ -395,7 +415,7 @@ void run_benchmark(const OdometryCommand& cmd) {
     return;
   }
   std::cout << "bfar odometry benchmark: preset " << cmd.preset << ", " << sequences.size()
-            << " simulated sequences of >= " << kBenchmarkLengthM << " m (cached in "
+            << " simulated sequences of >= " << cmd.length_m << " m (cached in "
             << cache.string() << ")\n";
   std::cout << "drift: KITTI segments 100..800 m, every " << cmd.step
             << " frames; Hz: 1000 / odometry ms per scan, one thread\n\n";
@@ -434,6 +454,11 @@ void add_odometry_command(CLI::App& app) {
   sub->add_option("--scenarios", cmd->scenarios,
                   "Benchmark: simulated scenarios (urban, highway, open, tunnel)")
       ->delimiter(',')
+      ->capture_default_str();
+  sub->add_option("--length", cmd->length_m,
+                  "Benchmark: simulated metres per sequence (shorter: a quick look; the "
+                  "KITTI drift needs --lengths below it)")
+      ->check(CLI::Range(10.0, 100000.0))
       ->capture_default_str();
   sub->add_option("--step", cmd->step, "KITTI drift: a segment start every N frames")
       ->capture_default_str();

@@ -4,12 +4,14 @@
 // the help); 2 a usage error (an unknown command or option, a missing or
 // malformed argument: what CLI11 rejects while parsing); 1 a failure while
 // running (a bfar error: bad configuration value, unreadable input, backend
-// not available...). Every error is one line on stderr.
+// not available...); 130 stopped by Ctrl-C after writing the partial results
+// (apps/interrupt.hpp). Every error is one line on stderr.
 #include <exception>
 #include <iostream>
 #include <string>
 
 #include "bfar/apps/commands.hpp"
+#include "bfar/apps/interrupt.hpp"
 #include "bfar/core/error.hpp"
 
 namespace {
@@ -67,6 +69,9 @@ int main(int argc, char** argv) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
     std::cerr << "bfar: " << e.what() << "\n";     // one line, no usage dump
     return kUsageError;
+  } catch (const bfar::cli::Interrupted& e) {
+    std::cerr << "bfar: " << e.what() << "\n";
+    return bfar::cli::kInterruptedStatus;
   } catch (const std::exception& e) {
     std::cerr << "bfar: " << e.what() << "\n";
     return kFailure;

@@ -24,7 +24,27 @@ eval::PlotSeries series_of(const eval::Trajectory& t, std::string name, std::str
   return s;
 }
 
+nlohmann::json flagged_json(const std::vector<eval::FlaggedScan>& flagged) {
+  nlohmann::json scans = nlohmann::json::array();
+  for (const auto& f : flagged)
+    scans.push_back({{"index", f.index}, {"stamp_us", f.stamp_us}, {"faults", f.faults.names()}});
+  return {{"count", flagged.size()}, {"scans", scans}};
+}
+
 }  // namespace
+
+void check_output_folder(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw IoError(dir.string(), "cannot create the output folder: " + ec.message());
+  const auto probe = dir / ".bfar-write-check";
+  try {
+    io::write_text_atomically(probe, "");
+  } catch (const IoError& e) {
+    throw IoError(dir.string(), "cannot write into the output folder: " + e.problem());
+  }
+  std::filesystem::remove(probe, ec);
+}
 
 void write_run_outputs(const std::filesystem::path& dir, const RunOutputs& run, bool plot) {
   std::error_code ec;
@@ -42,6 +62,8 @@ void write_run_outputs(const std::filesystem::path& dir, const RunOutputs& run, 
   metrics["gt_frames"] = r.ground_truth.size();
   metrics["keyframes"] = r.keyframes;
   metrics["surface_points_per_scan"] = r.mean_surface_points;
+  metrics["flagged_scans"] = flagged_json(r.flagged);
+  metrics["interrupted"] = r.cancelled;
   io::write_text_atomically(dir / "metrics.json", metrics.dump(2) + "\n");
   if (!plot || r.estimate.empty()) return;
   std::vector<eval::PlotSeries> series;

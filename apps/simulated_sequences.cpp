@@ -40,14 +40,14 @@ std::filesystem::path benchmark_cache_dir() {
 }
 
 std::filesystem::path benchmark_sequence(const std::filesystem::path& cache, sim::Scenario scenario,
-                                         int threads, bool quiet) {
+                                         int threads, bool quiet, double length_m) {
   sim::SimulatorConfig config;
   config.scenario = scenario;
   config.seed = 1;
-  config.length_m = kBenchmarkLengthM;
+  config.length_m = length_m;
   const std::string name = "sim-v" + std::to_string(kSimCacheVersion) + "-" +
                            std::string(sim::scenario_name(scenario)) + "-seed1-" +
-                           compact(kBenchmarkLengthM) + "m";
+                           compact(length_m) + "m";
   const std::filesystem::path dir = cache / name;
   if (std::filesystem::is_directory(dir)) return dir;
   const sim::Simulator simulator(config);

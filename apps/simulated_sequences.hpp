@@ -23,9 +23,11 @@ inline constexpr double kBenchmarkLengthM = 500.0;
 /// The cache root (see the file comment); created if missing.
 std::filesystem::path benchmark_cache_dir();
 
-/// The cached sequence folder of `scenario` (simulated on first use with
-/// `threads` workers; `quiet` suppresses the progress line).
+/// The cached sequence folder of `scenario`, at least `length_m` long
+/// (simulated on first use with `threads` workers; `quiet` suppresses the
+/// progress line).
 std::filesystem::path benchmark_sequence(const std::filesystem::path& cache, sim::Scenario scenario,
-                                         int threads, bool quiet);
+                                         int threads, bool quiet,
+                                         double length_m = kBenchmarkLengthM);
 
 }  // namespace bfar::cli

@@ -25,6 +25,7 @@ class RunRecorder {
       gt_estimate_.stamps_us.push_back(scan.stamp_us);
       gt_estimate_.poses.push_back(step.pose);
     }
+    if (step.faults.any()) r_.flagged.push_back({scan.index, scan.stamp_us, step.faults});
     ++r_.frames;
     r_.degenerate += step.degenerate ? 1 : 0;
     r_.keyframes += step.keyframe ? 1 : 0;

@@ -7,8 +7,12 @@
 #include <oneapi/tbb/parallel_pipeline.h>
 #include <oneapi/tbb/task_arena.h>
 
+#include <algorithm>
+#include <atomic>
+#include <exception>
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "bfar/core/error.hpp"
@@ -17,11 +21,28 @@
 namespace bfar::eval {
 namespace {
 
-// One scan in flight through the pipeline: its decoded data and features.
+// One scan in flight through the pipeline: its decoded data and features, or
+// the InputError its extraction threw (handled in scan order by consume).
 struct Slot {
   io::SequenceScan scan;
   odometry::FrameFeatures features;
+  std::exception_ptr error;
 };
+
+// Extraction of one slot; an InputError (azimuth stamps far off the scan's
+// own, a non-finite cell) is kept for consume, which knows the scan order.
+void extract(odometry::FeatureExtractor& extractor, Slot& slot) {
+  slot.error = nullptr;
+  try {
+    extractor.extract(slot.scan.scan.view(), slot.scan.stamp_us, slot.features);
+  } catch (const InputError&) {
+    slot.error = std::current_exception();
+  }
+}
+
+std::string scan_text(const io::SequenceScan& scan) {
+  return "scan " + std::to_string(scan.index) + " (" + scan.path.string() + ")";
+}
 
 std::size_t resolve_threads(std::size_t threads) {
   return threads == 0 ? static_cast<std::size_t>(tbb::info::default_concurrency()) : threads;
@@ -62,8 +83,42 @@ RunResult run_sequence(const io::Sequence& sequence, const RunOptions& options) 
   odometry::Odometry odometry(options.odometry);
   RunRecorder recorder(sequence, result);
   std::size_t done = 0;
+  // Cancellation is checked on the odometry's thread before a scan enters it,
+  // so the estimate always ends at a scan boundary; later scans are dropped.
+  // Sticky, and atomic: the input and the last pipeline stage may run on two
+  // threads at once.
+  std::atomic<bool> stopped{false};
+  const auto stop_requested = [&] {
+    if (!stopped.load() && options.cancelled && options.cancelled()) stopped.store(true);
+    return stopped.load();
+  };
+  // A scan the odometry rejects (InputError: its azimuth stamps put it before
+  // the previous scan, a clock that jumped back; or far off its own stamp)
+  // fails the run naming the file, or with skip_bad is skipped like an
+  // unreadable one (the Odometry is unchanged by a rejected scan).
+  std::vector<io::SkippedScan> rejected;
+  // The next scan, or nullopt at the end; once cancelled, the scan being read
+  // when the stop came is dropped whatever its state (a file still being
+  // written fails to decode: not an error of a run that was told to stop).
+  const auto next_scan = [&]() -> std::optional<io::SequenceScan> {
+    if (stop_requested()) return std::nullopt;
+    try {
+      return reader.next();
+    } catch (const IoError&) {
+      if (stop_requested()) return std::nullopt;
+      throw;
+    }
+  };
   const auto consume = [&](const Slot& slot) {
-    recorder.record(slot.scan, odometry.process(slot.features));
+    if (stop_requested()) return;
+    try {
+      if (slot.error) std::rethrow_exception(slot.error);
+      recorder.record(slot.scan, odometry.process(slot.features));
+    } catch (const InputError& e) {
+      const std::string reason = scan_text(slot.scan) + ": " + e.what();
+      if (!options.skip_bad) throw InputError(reason);
+      rejected.push_back({slot.scan.index, slot.scan.path, reason});
+    }
     if (options.progress) options.progress(++done, total);
   };
 
@@ -71,9 +126,9 @@ RunResult run_sequence(const io::Sequence& sequence, const RunOptions& options) 
   if (threads == 1) {
     odometry::FeatureExtractor extractor(options.odometry.features);
     Slot slot;
-    while (auto scan = reader.next()) {
+    while (auto scan = next_scan()) {
       slot.scan = std::move(*scan);
-      extractor.extract(slot.scan.scan.view(), slot.scan.stamp_us, slot.features);
+      extract(extractor, slot);
       consume(slot);
     }
   } else {
@@ -89,7 +144,7 @@ RunResult run_sequence(const io::Sequence& sequence, const RunOptions& options) 
           tokens,
           tbb::make_filter<void, Slot*>(tbb::filter_mode::serial_in_order,
                                         [&](tbb::flow_control& control) -> Slot* {
-                                          auto scan = reader.next();
+                                          auto scan = next_scan();
                                           if (!scan) {
                                             control.stop();
                                             return nullptr;
@@ -105,15 +160,18 @@ RunResult run_sequence(const io::Sequence& sequence, const RunOptions& options) 
                     if (!extractor)
                       extractor =
                           std::make_unique<odometry::FeatureExtractor>(options.odometry.features);
-                    extractor->extract(slot->scan.scan.view(), slot->scan.stamp_us,
-                                       slot->features);
+                    extract(*extractor, *slot);
                     return slot;
                   }) &
               tbb::make_filter<Slot*, void>(tbb::filter_mode::serial_in_order,
                                             [&](Slot* slot) { consume(*slot); }));
     });
   }
+  result.cancelled = stopped.load();
   result.skipped = reader.skipped();
+  result.skipped.insert(result.skipped.end(), rejected.begin(), rejected.end());
+  std::sort(result.skipped.begin(), result.skipped.end(),
+            [](const io::SkippedScan& a, const io::SkippedScan& b) { return a.index < b.index; });
   recorder.finish(options.evaluation);
   result.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

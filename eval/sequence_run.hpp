@@ -20,8 +20,10 @@
 // by stamp; ATE removes the difference between ref and the first scan.
 //
 // Errors: ConfigError for invalid options (before any work), IoError naming
-// the scan file that cannot be read (unless skip_bad), InputError from the
-// odometry. Threads: run_sequence may be called concurrently for different
+// the scan file that cannot be read, InputError naming the scan the odometry
+// rejects (its azimuth stamps go back before the previous scan's, or lie far
+// from its own stamp: a clock that jumped); with skip_bad both are skipped
+// instead and listed in RunResult::skipped. Threads: run_sequence may be called concurrently for different
 // runs (each call owns its pipeline); `progress` is called from the thread
 // that runs the odometry, once per scan.
 #pragma once
@@ -48,17 +50,29 @@ struct RunOptions {
   /// the calling thread (plus the decoding thread), 0 = all cores.
   std::size_t threads = 1;
   std::size_t read_ahead = 8;  ///< decoded scans kept ready
-  bool skip_bad = false;       ///< skip unreadable scans (recorded in `skipped`)
+  bool skip_bad = false;       ///< skip unreadable or rejected scans (recorded in `skipped`)
   std::size_t begin = 0;       ///< first scan
   std::optional<std::size_t> end = std::nullopt;  ///< one past the last scan
   EvaluationConfig evaluation;
   /// Called after each scan with (scans done, scans in the run).
   std::function<void(std::size_t, std::size_t)> progress;
+  /// Checked before each scan is read and before it enters the odometry
+  /// (possibly from two threads at once, so it must be thread-safe, e.g. an
+  /// atomic flag a CLI's SIGINT handler sets): once true, the run stops at
+  /// that scan boundary (RunResult::cancelled). Library code never handles
+  /// signals.
+  std::function<bool()> cancelled;
 };
 
-/// Per-stage means over the run's scans, in milliseconds.
-/// Per-scan means of the odometry's stage timings.
+/// Per-scan means of the odometry's stage timings, in milliseconds.
 using StageMeans = odometry::StageTimings;
+
+/// A scan the odometry flagged (odometry/scan_faults.hpp); its pose is a prediction.
+struct FlaggedScan {
+  std::size_t index = 0;   ///< in the sequence
+  std::int64_t stamp_us = 0;
+  odometry::ScanFaults faults;
+};
 
 struct RunResult {
   std::string sequence;          ///< the folder's name
@@ -76,6 +90,10 @@ struct RunResult {
   double wall_s = 0.0;  ///< wall time of the whole run (decoding included)
   std::optional<SequenceEvaluation> evaluation;  ///< nullopt: no ground truth or too short
   std::vector<io::SkippedScan> skipped;
+  std::vector<FlaggedScan> flagged;  ///< every scan with a fault, in order
+  /// The run stopped early because RunOptions::cancelled said so: the
+  /// estimate holds the scans done before (a prefix of the range).
+  bool cancelled = false;
 };
 
 /// Throws ConfigError for invalid options (odometry config, evaluation

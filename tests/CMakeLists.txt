@@ -45,6 +45,11 @@ if(BFAR_BUILD_APPS)
   bfar_test(cli_odometry_tests SOURCES apps/cli_odometry_test.cpp DEPS nlohmann_json::nlohmann_json)
   target_compile_definitions(cli_odometry_tests PRIVATE BFAR_EXE="$<TARGET_FILE:bfar>")
   add_dependencies(cli_odometry_tests bfar)
+  # The faults of long runs: Ctrl-C, unwritable --out, full disk, recording, gaps.
+  bfar_test(cli_faults_tests SOURCES apps/cli_faults_test.cpp
+    DEPS bfar::eval bfar::sim nlohmann_json::nlohmann_json)
+  target_compile_definitions(cli_faults_tests PRIVATE BFAR_EXE="$<TARGET_FILE:bfar>")
+  add_dependencies(cli_faults_tests bfar)
   # `bfar show`: pictures read back with libpng; the real clips of ../shared when present.
   find_package(PNG REQUIRED)
   bfar_test(cli_show_tests SOURCES apps/cli_show_test.cpp DEPS PNG::PNG nlohmann_json::nlohmann_json)
