@@ -1,7 +1,8 @@
 // `bfar grid` run against the built binary: the JSON and files, resume
-// across invocations, the Pfa_ub conventions, one-line errors naming the
+// across invocations and after Ctrl-C, the Pfa_ub conventions, one-line errors naming the
 // option for bad grids.
 #include <gtest/gtest.h>
+#include <signal.h>
 
 #include <nlohmann/json.hpp>
 #include <string>
@@ -46,9 +47,14 @@ TEST_F(GridCli, JsonFilesAndResume) {
   for (const auto& cell : j["results"]) {
     EXPECT_EQ(cell["b"], 20.0);
     EXPECT_TRUE(cell["pfa_ub"].is_null());
+    // A 16-scan urban drive: some error (a zero would mean the estimate was
+    // compared with itself), but the odometry tracks it.
     EXPECT_GT(cell["trans_err_pct"].get<double>(), 0.0);
+    EXPECT_LT(cell["trans_err_pct"].get<double>(), 10.0);
     EXPECT_GT(cell["rot_err_deg_per_100m"].get<double>(), 0.0);
+    EXPECT_LT(cell["rot_err_deg_per_100m"].get<double>(), 10.0);
     EXPECT_GT(cell["ate_m"].get<double>(), 0.0);
+    EXPECT_LT(cell["ate_m"].get<double>(), 1.0);
     EXPECT_EQ(cell["sequences"][0]["frames"], test::kGridTestFrames);
   }
   const double best = std::min(j["results"][0]["trans_err_pct"].get<double>(),
@@ -105,6 +111,33 @@ TEST_F(GridCli, PaperConventionAndAnotherConfiguration) {
            out("exact"));
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NEAR(nlohmann::json::parse(r.out)["results"][0]["a"].get<double>(), 20.0, 1e-9);
+}
+
+TEST_F(GridCli, CtrlCMidGridKeepsTheFinishedRowsAndResumeRunsTheRest) {
+  // 4 jobs on one thread; Ctrl-C once the first row is on disk.
+  const std::string args = "grid " + s1_ + " " + s2_ + " --a 0.5,1 --b 20" + kEval +
+                           " --no-plot --threads 1 --json --out " + out();
+  const auto run = ::bfar::test::start_command(std::string(BFAR_EXE) + " " + args, dir_);
+  const fs::path csv = dir_ / "out" / "grid.csv";
+  ASSERT_GE(test::wait_for_rows(csv, 1, run), 1u) << test::read_text(run.err);
+  ASSERT_EQ(::kill(run.pid, SIGINT), 0);
+  const auto stopped = ::bfar::test::finish_command(run, SIGINT);
+  EXPECT_EQ(stopped.signal, SIGINT) << "finished before the interrupt: " << stopped.err;
+  // Whatever instant it died at, grid.csv is whole: every row a finished job.
+  const GridStore kept(csv);
+  const std::size_t done = kept.size();
+  EXPECT_GE(done, 1u);
+  EXPECT_LT(done, 4u);
+  const auto r = bfar(args);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["jobs_run"], 4 - done);
+  const GridStore all(csv);
+  EXPECT_EQ(all.size(), 4u);
+  for (const GridRow& row : kept.rows()) {
+    const auto again = all.find(row);
+    ASSERT_TRUE(again);
+    EXPECT_TRUE(again->same_result(row)) << "a kept row was recomputed or changed";
+  }
 }
 
 TEST_F(GridCli, BadGridsGiveOneLineNamingTheOption) {

@@ -4,8 +4,10 @@
 // --allow-run-as-root; --oversubscribe lets 2 ranks start on any machine.
 // `timeout` bounds a run that would hang.
 #include <gtest/gtest.h>
+#include <signal.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -90,6 +92,46 @@ TEST_F(GridMpi, AFailingJobEndsEveryRankWithItsError) {
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.status, 124) << "timed out";
   EXPECT_NE(r.err.find(scans[5].filename().string()), std::string::npos) << r.err;
+}
+
+TEST_F(GridMpi, ADeadWorkerRankIsReportedAndTheFinishedRowsAreKept) {
+  // OpenMPI's runtime ends the whole job when a rank dies (no ULFM), before
+  // rank 0 could learn of it through MPI: the report is mpirun's, naming the
+  // rank, and what the coordinator can guarantee is that every row it
+  // received is already on disk (grid.csv rewritten atomically per row), so
+  // a resumed run computes only the rest.
+  const fs::path pid_file = dir_ / "rank1.pid";
+  const std::string args = "grid " + s1_ + " " + s2_ +
+                           " --a 0.5,1 --b 20 --lengths 10,20 --step 2 --quiet --no-plot "
+                           "--json --out " + out("mpi");
+  const std::string rank_script = "if [ \"$OMPI_COMM_WORLD_RANK\" = 1 ]; then echo $$ > " +
+                                  pid_file.string() + "; fi; exec " + BFAR_EXE + " " + args;
+  const auto run = ::bfar::test::start_command(
+      "timeout 300 " + std::string(BFAR_MPIEXEC) +
+          " --allow-run-as-root --oversubscribe -np 2 sh -c '" + rank_script + "'",
+      dir_);
+  const fs::path csv = dir_ / "mpi" / "grid.csv";
+  ASSERT_GE(test::wait_for_rows(csv, 1, run), 1u) << test::read_text(run.err);
+  const std::string pid_text = test::read_text(pid_file);
+  ASSERT_FALSE(pid_text.empty());
+  ASSERT_EQ(::kill(std::stoi(pid_text), SIGKILL), 0);
+  // mpirun may pass the rank's death on as its own status (128 + 9).
+  const auto r = ::bfar::test::finish_command(run, ::bfar::test::kAnySignal);
+  EXPECT_TRUE(r.status != 0 || r.signal != 0);
+  EXPECT_NE(r.status, 124) << "timed out: the dead rank hung the job";
+  EXPECT_NE(r.err.find("rank 1"), std::string::npos) << r.err;
+  std::printf("mpirun: status %d, signal %d; %s", r.status, r.signal,
+              r.err.substr(r.err.find("rank 1") > 80 ? r.err.find("rank 1") - 80 : 0, 200).c_str());
+  const GridStore kept(csv);
+  const std::size_t done = kept.size();
+  std::printf("\nrows kept after rank 1 died: %zu of 4\n", done);
+  EXPECT_GE(done, 1u);
+  EXPECT_LT(done, 4u);
+  // Resumed on threads: only the missing jobs run, the kept rows stay.
+  const auto resumed = bfar(args + " --threads 2");
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_EQ(nlohmann::json::parse(resumed.out)["jobs_run"], 4 - done);
+  EXPECT_EQ(GridStore(csv).size(), 4u);
 }
 
 }  // namespace

@@ -38,19 +38,46 @@ inline fs::path test_root() {
                                           : fs::temp_directory_path() / "bfar-tests";
 }
 
+/// The cache key of a simulated sequence: a hash of every scan's stamp and
+/// pose and of the first scan's cells, so that a change of the simulator
+/// (its trajectories or its rendering) makes a new folder instead of reusing
+/// the sequences an older build wrote.
+inline std::string simulator_version_key(const sim::Simulator& simulator) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  const auto add = [&](const void* p, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ static_cast<const unsigned char*>(p)[i]) * 0x100000001b3ull;
+  };
+  for (std::size_t i = 0; i < simulator.frames(); ++i) {
+    const std::int64_t stamp = simulator.stamp_us(i);
+    const io::Pose2 pose = simulator.pose(i);
+    add(&stamp, sizeof stamp);
+    add(&pose.x, sizeof pose.x);
+    add(&pose.y, sizeof pose.y);
+    add(&pose.yaw, sizeof pose.yaw);
+  }
+  sim::ScanRenderer renderer = simulator.make_renderer();
+  ScanU8 scan;
+  simulator.render(0, renderer, scan);
+  add(scan.data.data(), scan.data.size());
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
+  return text;
+}
+
 /// An urban sequence of kGridTestFrames scans for `seed`, simulated on first
-/// use. The writer is atomic: a folder that exists is complete, and a
-/// concurrent writer of the same folder losing the race is harmless.
+/// use and kept under its simulator_version_key. The writer is atomic: a
+/// folder that exists is complete, and a concurrent writer of the same folder
+/// losing the race is harmless.
 inline fs::path grid_test_sequence(std::uint64_t seed) {
-  const fs::path dir = test_root() / "grid-sequences" /
-                       ("urban-seed" + std::to_string(seed) + "-" +
-                        std::to_string(kGridTestFrames));
-  if (fs::is_directory(dir)) return dir;
   sim::SimulatorConfig config;
   config.scenario = sim::Scenario::urban;
   config.seed = seed;
   config.frames = kGridTestFrames;
   const sim::Simulator simulator(config);
+  const fs::path dir = test_root() / "grid-sequences" /
+                       ("urban-seed" + std::to_string(seed) + "-" +
+                        std::to_string(kGridTestFrames) + "-" + simulator_version_key(simulator));
+  if (fs::is_directory(dir)) return dir;
   sim::WriteOptions options;
   options.threads = 2;
   try {
@@ -125,6 +152,20 @@ inline std::vector<std::string> lines_of(const std::string& text) {
 }
 
 using CommandResult = ::bfar::test::CliResult;
+
+/// Polls `csv` (rewritten atomically after each job, so always whole) until
+/// it holds at least `rows` rows, `run` has ended, or two minutes passed;
+/// returns the rows it holds then.
+inline std::size_t wait_for_rows(const fs::path& csv, std::size_t rows,
+                                 const ::bfar::test::Background& run) {
+  const auto count = [&] {
+    const auto n = lines_of(read_text(csv)).size();
+    return n > 0 ? n - 1 : 0;  // the header
+  };
+  for (int i = 0; i < 12000 && count() < rows && !::bfar::test::has_exited(run); ++i)
+    ::usleep(10000);
+  return count();
+}
 
 using ::bfar::test::run_command;
 

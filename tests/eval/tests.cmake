@@ -12,7 +12,7 @@ endif()
 # The grid search (eval/grid/): spec, rows, store, jobs against one-off
 # runs, resume, aggregation, heat map. Short simulated sequences.
 bfar_test(grid_tests
-  SOURCES eval/grid_spec_test.cpp eval/grid_run_test.cpp
+  SOURCES eval/grid_spec_test.cpp eval/grid_run_test.cpp eval/sequence_run_test.cpp
   DEPS bfar::eval bfar::sim)
 # The benchmark protocol of `bfar odometry` (benchmark_protocol.hpp) against
 # one-off runs, on two short simulated sequences.
@@ -33,6 +33,11 @@ if(BFAR_BUILD_APPS)
     target_compile_definitions(grid_mpi_tests PRIVATE BFAR_EXE="$<TARGET_FILE:bfar>"
                                                       BFAR_MPIEXEC="${MPIEXEC_EXECUTABLE}")
     add_dependencies(grid_mpi_tests bfar)
+  else()
+    # Visible in ctest's summary as skipped, not silently absent.
+    add_test(NAME grid_mpi_tests_not_built
+             COMMAND sh -c "echo 'MPI was not found (BFAR_WITH_MPI=${BFAR_WITH_MPI}): the MPI grid tests are not built'; exit 77")
+    set_tests_properties(grid_mpi_tests_not_built PROPERTIES SKIP_RETURN_CODE 77)
   endif()
 endif()
 # The real clips of ../shared/data/real (skipped where absent): stamps, the

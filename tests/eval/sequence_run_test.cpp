@@ -1,0 +1,48 @@
+// run_sequence's cancellation (RunOptions::cancelled, docs/architecture.md
+// *Faults of long runs*): a run told to stop after N scans returns exactly
+// those N, equal to the first N of the whole run, on one thread and with
+// detection ahead on several; a check that never fires changes nothing.
+#include <gtest/gtest.h>
+
+#include <atomic>
+
+#include "bfar/eval/sequence_run.hpp"
+#include "grid_test_support.hpp"
+
+namespace bfar::eval {
+namespace {
+
+TEST(SequenceRun, CancellationStopsAtAScanBoundaryWithAPrefixOfTheRun) {
+  const io::Sequence seq = io::Sequence::open(test::grid_test_sequence(1));
+  RunOptions options;
+  options.odometry = test::test_odometry();
+  options.evaluation = test::short_evaluation();
+  const RunResult whole = run_sequence(seq, options);
+  ASSERT_FALSE(whole.cancelled);
+  ASSERT_EQ(whole.frames, test::kGridTestFrames);
+  for (const std::size_t threads : {1u, 3u}) {
+    SCOPED_TRACE(threads);
+    std::atomic<std::size_t> done{0};
+    options.threads = threads;
+    options.progress = [&](std::size_t n, std::size_t) { done = n; };
+    options.cancelled = [&] { return done.load() >= 5; };
+    const RunResult r = run_sequence(seq, options);
+    EXPECT_TRUE(r.cancelled);
+    ASSERT_EQ(r.frames, 5u);
+    ASSERT_EQ(r.estimate.size(), 5u);
+    for (std::size_t i = 0; i < 5; ++i) {
+      EXPECT_EQ(r.estimate.stamps_us[i], whole.estimate.stamps_us[i]);
+      EXPECT_EQ(r.estimate.poses[i].x, whole.estimate.poses[i].x) << i;
+      EXPECT_EQ(r.estimate.poses[i].yaw, whole.estimate.poses[i].yaw) << i;
+    }
+    options.cancelled = [] { return false; };
+    const RunResult full = run_sequence(seq, options);
+    EXPECT_FALSE(full.cancelled);
+    EXPECT_EQ(full.frames, whole.frames);
+    EXPECT_EQ(full.estimate.poses.back().x, whole.estimate.poses.back().x);
+    EXPECT_TRUE(full.flagged.empty());  // clean simulated scans are never flagged
+  }
+}
+
+}  // namespace
+}  // namespace bfar::eval
