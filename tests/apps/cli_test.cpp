@@ -1,6 +1,8 @@
 // The `bfar` command-line contract (README, issue #2), run against the binary.
+#include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -77,6 +79,71 @@ TEST(Cli, UnknownCommandNamesItselfAndListsTheCommands) {
   for (const char* command : {"backends", "detect", "odometry", "bench", "experiments"})
     EXPECT_NE(r.err.find(command), std::string::npos) << command << ": " << r.err;
   EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+TEST(CliRunner, ACrashFailsTheTestWhateverStatusItExpected) {
+  // A command killed by a signal is not "a non-zero status": the runner fails.
+  EXPECT_NONFATAL_FAILURE(bfar::test::run_command("sh -c 'kill -SEGV $$'"), "killed by signal 11");
+  // Also when the shell reports it as 128 + N (it did not exec the command).
+  EXPECT_NONFATAL_FAILURE(bfar::test::run_command("sh -c 'kill -ABRT $$'; exit $?"),
+                          "killed by signal 6");
+  const Result crashed = bfar::test::run_command("sh -c 'kill -SEGV $$'", SIGSEGV);
+  EXPECT_EQ(crashed.signal, SIGSEGV);
+  EXPECT_EQ(crashed.status, -1);
+  const Result failed = bfar::test::run_command("exit 3");
+  EXPECT_EQ(failed.signal, 0);
+  EXPECT_EQ(failed.status, 3);
+}
+
+TEST(Cli, BenchRunsOneShortCaseAgainstItsPeers) {
+  const Result r = bfar("bench --backend scalar --case ca-train10 --repetitions 1 --min-time 0.001 "
+                        "--pool-mib 1 --json --quiet");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = r.json();
+  ASSERT_EQ(j["results"].size(), 1u) << j.dump();
+  const auto& row = j["results"][0];
+  EXPECT_EQ(row["case"], "ca-train10");
+  EXPECT_EQ(row["backend"], "scalar");
+  EXPECT_EQ(row["mismatches_vs_naive"], 0);  // the scalar oracle detects what the naive loop does
+  EXPECT_GT(row["detections_per_scan"].get<double>(), 100.0);
+  EXPECT_GT(row["ms_per_scan"].get<double>(), 0.0);
+  EXPECT_TRUE(std::isfinite(row["speedup_vs_naive"].get<double>()));
+  bool naive = false, roofline = false;
+  for (const auto& p : j["peers"]) {
+    naive = naive || p["peer"] == "naive";
+    roofline = roofline || p["peer"] == "roofline";
+  }
+  EXPECT_TRUE(naive && roofline) << j["peers"].dump();
+  const Result unknown = bfar("bench --case no-such-case --quiet");
+  EXPECT_EQ(unknown.status, 1) << unknown.err;
+  EXPECT_NE(unknown.err.find("no-such-case"), std::string::npos) << unknown.err;
+  EXPECT_EQ(unknown.err_lines(), 1) << unknown.err;
+}
+
+TEST(Cli, OdometryWithoutADatasetRunsTheBuiltInBenchmark) {
+  // The README's main job, made short: one simulated 40 m open-country drive.
+  const fs::path cache = scratch("odometry-benchmark");
+  const Result r = bfar("odometry --scenarios open --length 40 --frames 8 --lengths 10 --step 1 "
+                        "--threads 2 --json --no-plot --out " + (cache / "out").string(),
+                        "BFAR_CACHE_DIR=" + cache.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = r.json();
+  // bfar-paper, bfar-best, then the other fixed detectors, on the one sequence.
+  ASSERT_EQ(j["runs"].size(), 5u) << j.dump();
+  for (const auto& run : j["runs"]) {
+    EXPECT_EQ(run["sequence"], "open");
+    EXPECT_EQ(run["frames"], 8);
+    EXPECT_EQ(run["flagged"], 0) << run.dump();  // clean simulated scans
+    ASSERT_TRUE(run["trans_err_pct"].is_number()) << run.dump();
+  }
+  // The paper's BFAR, the learned one and k-strongest track the drive; the
+  // CFAR baselines need not (87 % and 120 % here).
+  for (const int row : {0, 1, 2})
+    EXPECT_LT(j["runs"][row]["trans_err_pct"].get<double>(), 20.0) << j["runs"][row]["detector"];
+  EXPECT_EQ(j["runs"][1]["detector"], "bfar-best");
+  EXPECT_EQ(j["sweep"]["runs"].size(), 9u);
+  EXPECT_EQ(j["sweep"]["learned_on"], "open");
+  EXPECT_TRUE(fs::is_directory(cache / "out" / "open" / "bfar-best"));
 }
 
 TEST(Cli, UsageErrorsExitTwo) {
