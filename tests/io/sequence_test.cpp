@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <fstream>
+#include <string>
 #include <iostream>
 #include <numbers>
 
@@ -186,9 +188,26 @@ TEST_F(SequenceTest, RadiateSequenceHasSecondStampsAndNoGroundTruth) {
   EXPECT_EQ(test::cell(s.scan, 399, 23), pixel(399, 23, 2));
 }
 
+// This process's read(2) count and bytes read so far (/proc/self/io).
+struct ReadCounters {
+  long long syscr = -1, rchar = -1;
+};
+ReadCounters read_counters() {
+  ReadCounters c;
+  std::ifstream io("/proc/self/io");
+  for (std::string key; io >> key;) {
+    long long value = 0;
+    io >> value;
+    if (key == "syscr:") c.syscr = value;
+    if (key == "rchar:") c.rchar = value;
+  }
+  return c;
+}
+
 TEST_F(SequenceTest, OpeningNineThousandScansDecodesNothing) {
   // 9000 empty "PNG" files: any decoding would fail. The index and a full
-  // ground-truth CSV must still be read, and quickly.
+  // ground-truth CSV must still be read, each once: counted in read(2) calls
+  // and bytes, not timed (a shared CI machine makes timings noisy).
   constexpr std::size_t kScans = 9000;
   const auto stamps = test::stamps_every(1547131046353776, 250000, kScans);
   std::string index, gt = test::kOxfordGtHeader;
@@ -200,15 +219,24 @@ TEST_F(SequenceTest, OpeningNineThousandScansDecodesNothing) {
   }
   test::write_text(dir_ / "radar.timestamps", index);
   test::write_text(dir_ / "gt" / "radar_odometry.csv", gt);
+  const ReadCounters before = read_counters();
+  if (before.syscr < 0) GTEST_SKIP() << "no /proc/self/io: read counts unavailable";
   const auto start = std::chrono::steady_clock::now();
   const Sequence seq = Sequence::open(dir_);
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  std::cout << "[ measured ] opening " << kScans << " scans with ground truth: " << ms << " ms\n";
+  const ReadCounters after = read_counters();
+  const auto files = static_cast<long long>(index.size() + gt.size());
+  std::cout << "[ measured ] opening " << kScans << " scans with ground truth: " << ms << " ms, "
+            << after.syscr - before.syscr << " reads, " << after.rchar - before.rchar
+            << " bytes (index + ground truth: " << files << ")\n";
   EXPECT_EQ(seq.size(), kScans);
   EXPECT_EQ(seq.gt_pairs_matched(), kScans - 1);
   EXPECT_TRUE(seq.absolute_pose(kScans - 1));
-  EXPECT_LT(ms, 5000.0);
+  // Each file read once (plus the counters' own small reads), and no read
+  // per scan file: one per scan would add 9000 calls.
+  EXPECT_LE(after.rchar - before.rchar, files + files / 10 + 65536);
+  EXPECT_LE(after.syscr - before.syscr, files / 1024 + 500);
   test::expect_io_error([&] { seq.read(17); }, seq.path(17), {"file is empty"});
 }
 

@@ -143,7 +143,10 @@ TEST_F(SyntheticSequence, Cfear3StaysWithinDriftBounds) {
     EXPECT_GT(s.registration.iterations, 0) << i;
     EXPECT_GT(s.points, 500u) << i;
     EXPECT_GT(s.surface_points, 50u) << i;
-    EXPECT_GE(s.timings.total_ms, s.timings.registration_ms);
+    // The total holds every stage (a stage left out of it would fail this).
+    const double stages = s.timings.detect_ms + s.timings.points_ms + s.timings.motion_comp_ms +
+                          s.timings.surface_ms + s.timings.registration_ms;
+    EXPECT_GE(s.timings.total_ms, stages * (1.0 - 1e-9)) << i;
     EXPECT_GT(s.timings.detect_ms, 0.0);
   }
   // The velocity estimate follows the 8 m/s drive and the turns.

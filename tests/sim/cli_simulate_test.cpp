@@ -44,8 +44,9 @@ TEST_F(CliSimulate, WritesTheFolderAndAJsonSummary) {
   EXPECT_EQ(j["seed"], 5);
   EXPECT_DOUBLE_EQ(j["speed_mps"].get<double>(), 12.0);
   EXPECT_NEAR(j["length_m"].get<double>(), 3 * 0.25 * 12.0, 1e-6);
+  // The rate is the scans over the time taken, both measured.
   EXPECT_GT(j["seconds"].get<double>(), 0.0);
-  EXPECT_GT(j["scans_per_s"].get<double>(), 0.0);
+  EXPECT_NEAR(j["scans_per_s"].get<double>() * j["seconds"].get<double>(), 3.0, 1e-6);
   EXPECT_EQ(lines(slurp(out / "radar.timestamps")), 3);
   EXPECT_EQ(lines(slurp(out / "gt" / "radar_odometry.csv")), 3);  // header + 2 pairs
   std::size_t pngs = 0;

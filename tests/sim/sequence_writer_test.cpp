@@ -42,7 +42,8 @@ TEST_F(SequenceWriter, WritesTheOxfordLayout) {
   EXPECT_EQ(summary.frames, 3u);
   EXPECT_NEAR(summary.duration_s, 0.75, 1e-12);
   EXPECT_NEAR(summary.length_m, sim.path_length_m(), 1e-12);
-  EXPECT_GT(summary.scans_per_s, 0.0);
+  EXPECT_GT(summary.seconds, 0.0);
+  EXPECT_NEAR(summary.scans_per_s * summary.seconds, 3.0, 1e-9);  // scans over the time taken
   EXPECT_EQ(test::names_in(out),
             (std::vector<std::string>{"gt", "radar", "radar.timestamps", "simulation.txt"}));
   EXPECT_EQ(test::names_in(out / "gt"),

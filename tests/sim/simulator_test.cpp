@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <numbers>
 #include <sstream>
@@ -111,13 +112,20 @@ TEST(Simulator, GroundTruthRowsAreRelativeMotionsOfTheSimulatedPoses) {
   // Open country cruises from the first scan (highway and tunnel start at rest).
   const Simulator sim(config_of(Scenario::open, 3, 8));
   for (std::size_t i = 1; i < sim.frames(); ++i) {
-    const io::Pose2 expected = io::between(sim.pose(i - 1), sim.pose(i));
     const io::Pose2 rel = sim.relative_pose(i);
-    EXPECT_NEAR(rel.x, expected.x, 1e-12);
-    EXPECT_NEAR(rel.y, expected.y, 1e-12);
-    EXPECT_NEAR(rel.yaw, expected.yaw, 1e-12);
-    // Driving forward at 12 m/s: x = +3 m per scan, little sideways motion.
-    EXPECT_NEAR(rel.x, 12.0 * 0.25, 0.05);
+    // T_{i-1<-i} moves scan i's origin to where scan i sits in scan i-1's
+    // frame: applied to pose i-1 it lands on pose i (the inverse, or the
+    // order swapped, would not).
+    const io::Pose2 landed = sim.pose(i - 1) * rel;
+    EXPECT_NEAR(landed.x, sim.pose(i).x, 1e-9);
+    EXPECT_NEAR(landed.y, sim.pose(i).y, 1e-9);
+    EXPECT_NEAR(io::wrap_angle(landed.yaw - sim.pose(i).yaw), 0.0, 1e-12);
+    // Driving forward at the scenario's 12 m/s over the time between the
+    // sweep middles: x = +3 m per scan, little sideways motion.
+    const double dt =
+        static_cast<double>(sim.reference_stamp_us(i) - sim.reference_stamp_us(i - 1)) * 1e-6;
+    EXPECT_NEAR(rel.x, 12.0 * dt, 0.05);
+    EXPECT_NEAR(rel.translation_norm() / dt, sim.speed_mps(), 0.1);
     EXPECT_LT(std::abs(rel.y), 0.05);
   }
   // The CSV holds the same numbers, source = later scan, destination = earlier.
@@ -339,6 +347,7 @@ double median_pole_error(const Simulator& sim, const ScanU8& s, std::size_t fram
     if (cells[k] >= 3)
       errors.push_back(std::hypot(wx[k] / w[k] - poles[k].x, wy[k] / w[k] - poles[k].y));
   EXPECT_GT(errors.size(), poles.size() / 2);  // most poles are seen
+  if (errors.empty()) return std::numeric_limits<double>::infinity();  // fails the caller's bound
   std::nth_element(errors.begin(), errors.begin() + static_cast<std::ptrdiff_t>(errors.size() / 2),
                    errors.end());
   return errors[errors.size() / 2];
