@@ -1,5 +1,7 @@
 // `mpirun -np 2 bfar grid`: the same rows as the threaded run, resume under
-// MPI, and a failing job that ends every rank with the error on rank 0.
+// MPI, a failing job that ends every rank with the error on rank 0, setup
+// errors (ranks that disagree, rank 0's store unreadable), and a worker rank
+// killed mid-grid.
 // Built only when MPI was found (BFAR_HAVE_MPI). OpenMPI as root needs
 // --allow-run-as-root; --oversubscribe lets 2 ranks start on any machine.
 // `timeout` bounds a run that would hang.
@@ -92,6 +94,27 @@ TEST_F(GridMpi, AFailingJobEndsEveryRankWithItsError) {
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.status, 124) << "timed out";
   EXPECT_NE(r.err.find(scans[5].filename().string()), std::string::npos) << r.err;
+}
+
+TEST_F(GridMpi, SetupErrorsEndEveryRankWithTheReason) {
+  const std::string common =
+      " --b 20 --lengths 10,20 --step 2 --quiet --no-plot --out " + out("mpi");
+  // Rank 1 was given another grid (nodes that see different options or files).
+  const std::string script = "if [ \"$OMPI_COMM_WORLD_RANK\" = 1 ]; then A=0.5,2; else A=0.5,1; "
+                             "fi; exec " + std::string(BFAR_EXE) + " grid " + s1_ + " --a $A" +
+                             common;
+  auto r = test::run_command("timeout 300 " + std::string(BFAR_MPIEXEC) +
+                             " --allow-run-as-root --oversubscribe -np 2 sh -c '" + script + "'");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.status, 124) << "timed out";
+  EXPECT_NE(r.err.find("do not have the same grid"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "mpi" / "grid.csv"));  // no job ran
+  // Rank 0 cannot open its result file (a folder where grid.csv should be).
+  fs::create_directories(dir_ / "bad" / "grid.csv" / "x");
+  r = mpirun("grid " + s1_ + " --a 0.5 --b 20 --lengths 10,20 --step 2 --quiet --out " + out("bad"));
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.status, 124) << "timed out";
+  EXPECT_NE(r.err.find("grid.csv"), std::string::npos) << r.err;
 }
 
 TEST_F(GridMpi, ADeadWorkerRankIsReportedAndTheFinishedRowsAreKept) {
