@@ -11,7 +11,7 @@ option(BFAR_WITH_SIMD "Build the AVX2 and AVX-512 backends (x86-64 only)" ${BFAR
 
 set(bfar_cpu_sources scalar_backend.cpp)
 if(BFAR_WITH_SIMD AND BFAR_X86)
-  list(APPEND bfar_cpu_sources cpu_features.cpp simd_kernel.cpp avx2_rows.cpp avx512_rows.cpp)
+  list(APPEND bfar_cpu_sources cpu_features.cpp simd_kernel.cpp line_screen.cpp avx2_rows.cpp avx512_rows.cpp)
   target_compile_definitions(bfar_detector PRIVATE BFAR_HAVE_SIMD=1)
 endif()
 add_library(bfar_cpu_backends OBJECT ${bfar_cpu_sources})

@@ -5,37 +5,35 @@
 #include "bfar/cpu/row_ops.hpp"
 
 #pragma GCC push_options
-#pragma GCC target("avx2,bmi2")
+#pragma GCC target("avx2,fma,bmi2")
 
 namespace bfar::cpu {
 namespace {
 
-// Inclusive scan of 16 uint16 lanes: in-lane log steps, then the low
-// 128-bit lane's total added to the high lane.
-inline __m256i scan_u16(__m256i v) {
-  v = _mm256_add_epi16(v, _mm256_slli_si256(v, 2));
-  v = _mm256_add_epi16(v, _mm256_slli_si256(v, 4));
-  v = _mm256_add_epi16(v, _mm256_slli_si256(v, 8));
-  const __m256i word7 = _mm256_set1_epi16(0x0F0E);  // bytes 14, 15 of each lane
-  const __m256i low_total = _mm256_shuffle_epi8(_mm256_permute2x128_si256(v, v, 0x08), word7);
-  return _mm256_add_epi16(v, low_total);
-}
-
-inline __m256i broadcast_last_u16(__m256i v) {
-  const __m256i word3 = _mm256_set1_epi16(0x0706);  // bytes 6, 7 of the qword
-  return _mm256_shuffle_epi8(_mm256_permute4x64_epi64(v, 0xFF), word3);
+// Eight uint16 lanes in 128-bit registers: on cores that split 256-bit
+// operations in two (Zen 1) this is as fast per cell as the 256-bit scan and
+// needs no lane-crossing permutes; two blocks per step have independent
+// in-register scans, so only two adds and two shuffles are on the carry chain.
+inline __m128i scan8_u16(__m128i v) {
+  v = _mm_add_epi16(v, _mm_slli_si128(v, 2));
+  v = _mm_add_epi16(v, _mm_slli_si128(v, 4));
+  return _mm_add_epi16(v, _mm_slli_si128(v, 8));
 }
 
 void prefix_u16(const std::uint8_t* x, std::size_t n, std::uint16_t* p) {
   p[0] = 0;
-  __m256i carry = _mm256_setzero_si256();
+  const __m128i last = _mm_set1_epi16(0x0F0E);  // bytes 14, 15: lane 7
+  __m128i carry = _mm_setzero_si128();
   std::size_t i = 0;
   for (; i + 16 <= n; i += 16) {
-    const __m256i v =
-        _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(x + i)));
-    const __m256i s = _mm256_add_epi16(scan_u16(v), carry);
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(p + i + 1), s);
-    carry = broadcast_last_u16(s);
+    const __m128i bytes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(x + i));
+    const __m128i a = scan8_u16(_mm_cvtepu8_epi16(bytes));
+    const __m128i b = scan8_u16(_mm_cvtepu8_epi16(_mm_srli_si128(bytes, 8)));
+    const __m128i sa = _mm_add_epi16(a, carry);
+    const __m128i sb = _mm_add_epi16(b, _mm_shuffle_epi8(sa, last));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(p + i + 1), sa);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(p + i + 9), sb);
+    carry = _mm_shuffle_epi8(sb, last);
   }
   for (; i < n; ++i) p[i + 1] = static_cast<std::uint16_t>(p[i] + x[i]);
 }
@@ -116,6 +114,128 @@ std::size_t limit_test_u16(const std::uint8_t* x, const std::uint16_t* p, std::s
   return limit_test<WindowStat::sum>(x, p, lo, hi, train, guard, test, mask);
 }
 
+// U of 16 cells from the prefix sums (exact: differences mod 2^16).
+template <WindowStat Stat>
+inline __m256i window_u16(const std::uint16_t* p, std::size_t i, std::size_t t, std::size_t g) {
+  const __m256i left = _mm256_sub_epi16(load16(p + i - g), load16(p + i - g - t));
+  const __m256i right = _mm256_sub_epi16(load16(p + i + g + t + 1), load16(p + i + g + 1));
+  if constexpr (Stat == WindowStat::sum) return _mm256_add_epi16(left, right);
+  else if constexpr (Stat == WindowStat::max_side) return _mm256_max_epu16(left, right);
+  else return _mm256_min_epu16(left, right);
+}
+
+// The line screen (row_ops.hpp, LineScreen), 16 cells per step in two float
+// halves. The halves are unpacked within 128-bit lanes (cells 0-3 and 8-11,
+// then 4-7 and 12-15), so packing their masks back gives the cells in order.
+template <WindowStat Stat, int Lines, bool Exact>
+std::size_t line_screen(const std::uint8_t* x, const std::uint16_t* p, std::size_t lo,
+                        std::size_t hi, int train, int guard, const LineScreen& screen,
+                        std::uint8_t* mask, std::uint32_t* undecided, std::size_t* count) {
+  const std::size_t t = static_cast<std::size_t>(train), g = static_cast<std::size_t>(guard);
+  __m256 slope[Lines], keep_above[Lines];
+  for (int k = 0; k < Lines; ++k) {
+    slope[k] = _mm256_set1_ps(screen.slope[k]);
+    keep_above[k] = _mm256_set1_ps(screen.keep_above[k]);
+  }
+  const __m256 detect_above = _mm256_set1_ps(screen.detect_above);
+  const __m256i zero = _mm256_setzero_si256();
+  const __m128i one = _mm_set1_epi8(1);
+  // 16 cells below first_kept are rejected with one byte compare (most of a
+  // row, when b is large).
+  const int first_kept = screen.first_kept;
+  const __m128i kept_from = _mm_set1_epi8(static_cast<char>(first_kept > 255 ? 255 : first_kept));
+  std::size_t n = *count;
+  std::size_t done = lo;  // cells before this were reported by an earlier step
+  std::size_t i = lo;
+  for (; i < hi; i += 16) {
+    if (i + 16 > hi) {  // one overlapping vector instead of a scalar tail
+      if (hi - lo < 16) break;
+      i = hi - 16;
+    }
+    const __m128i cut = _mm_loadu_si128(reinterpret_cast<const __m128i*>(x + i));
+    if (first_kept > 0 && (first_kept > 255 ||
+                           _mm_movemask_epi8(_mm_cmpeq_epi8(_mm_max_epu8(cut, kept_from), cut)) == 0)) {
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(mask + i), _mm_setzero_si128());
+      done = i + 16;
+      continue;
+    }
+    const __m256i u = window_u16<Stat>(p, i, t, g);
+    const __m256i xw = _mm256_cvtepu8_epi16(cut);
+    const __m256 fu[2] = {_mm256_cvtepi32_ps(_mm256_unpacklo_epi16(u, zero)),
+                          _mm256_cvtepi32_ps(_mm256_unpackhi_epi16(u, zero))};
+    const __m256 fx[2] = {_mm256_cvtepi32_ps(_mm256_unpacklo_epi16(xw, zero)),
+                          _mm256_cvtepi32_ps(_mm256_unpackhi_epi16(xw, zero))};
+    __m256 keep[2], sure[2];
+    for (int h = 0; h < 2; ++h) {
+      const __m256 r0 = _mm256_fnmadd_ps(slope[0], fu[h], fx[h]);  // x - slope * U
+      keep[h] = _mm256_cmp_ps(r0, keep_above[0], _CMP_GT_OQ);
+      for (int k = 1; k < Lines; ++k)
+        keep[h] = _mm256_and_ps(
+            keep[h], _mm256_cmp_ps(_mm256_fnmadd_ps(slope[k], fu[h], fx[h]), keep_above[k], _CMP_GT_OQ));
+      sure[h] = Exact ? _mm256_cmp_ps(r0, detect_above, _CMP_GT_OQ) : _mm256_setzero_ps();
+    }
+    const __m256i kept = _mm256_packs_epi32(_mm256_castps_si256(keep[0]), _mm256_castps_si256(keep[1]));
+    const __m256i hit = _mm256_packs_epi32(_mm256_castps_si256(sure[0]), _mm256_castps_si256(sure[1]));
+    const __m128i bytes = _mm_packs_epi16(_mm256_castsi256_si128(hit), _mm256_extracti128_si256(hit, 1));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(mask + i), _mm_and_si128(bytes, one));
+    // Two bits per cell; the cells an overlapping step repeats are dropped.
+    std::uint32_t open = static_cast<std::uint32_t>(_mm256_movemask_epi8(_mm256_andnot_si256(hit, kept)));
+    if (open == 0) {
+      done = i + 16;
+      continue;
+    }
+    if (done > i) open &= ~((1u << (2 * (done - i))) - 1u);
+    for (; open != 0; open &= open - 1, open &= open - 1)
+      undecided[n++] = static_cast<std::uint32_t>(i + static_cast<std::size_t>(__builtin_ctz(open) >> 1));
+    done = i + 16;
+  }
+  *count = n;
+  return i;
+}
+
+template <WindowStat Stat>
+std::size_t line_screen_stat(const std::uint8_t* x, const std::uint16_t* p, std::size_t lo,
+                             std::size_t hi, int train, int guard, const LineScreen& screen,
+                             std::uint8_t* mask, std::uint32_t* undecided, std::size_t* count) {
+  if (screen.exact) return line_screen<Stat, 1, true>(x, p, lo, hi, train, guard, screen, mask, undecided, count);
+  switch (screen.lines) {
+    case 1: return line_screen<Stat, 1, false>(x, p, lo, hi, train, guard, screen, mask, undecided, count);
+    case 2: return line_screen<Stat, 2, false>(x, p, lo, hi, train, guard, screen, mask, undecided, count);
+    default: break;
+  }
+  return line_screen<Stat, 3, false>(x, p, lo, hi, train, guard, screen, mask, undecided, count);
+}
+
+std::size_t line_screen_u16(const std::uint8_t* x, const std::uint16_t* p, std::size_t lo,
+                            std::size_t hi, int train, int guard, WindowStat stat,
+                            const LineScreen& screen, std::uint8_t* mask,
+                            std::uint32_t* undecided, std::size_t* count) {
+  switch (stat) {
+    case WindowStat::max_side:
+      return line_screen_stat<WindowStat::max_side>(x, p, lo, hi, train, guard, screen, mask, undecided, count);
+    case WindowStat::min_side:
+      return line_screen_stat<WindowStat::min_side>(x, p, lo, hi, train, guard, screen, mask, undecided, count);
+    case WindowStat::sum: break;
+  }
+  return line_screen_stat<WindowStat::sum>(x, p, lo, hi, train, guard, screen, mask, undecided, count);
+}
+
+// 32 cells per step: a compare finds the candidates (a few percent of a
+// Navtech row), and only their set bits are visited, without a branch per cell.
+void histogram_at_least_u8(const std::uint8_t* x, std::size_t n, std::uint8_t low,
+                           std::uint32_t* histogram) {
+  const __m256i floor = _mm256_set1_epi8(static_cast<char>(low));
+  std::size_t i = 0;
+  for (; i + 32 <= n; i += 32) {
+    const __m256i v = load8(x + i);
+    // v >= low  <=>  max(v, low) == v
+    auto bits = static_cast<std::uint32_t>(_mm256_movemask_epi8(_mm256_cmpeq_epi8(_mm256_max_epu8(v, floor), v)));
+    for (; bits != 0; bits &= bits - 1) ++histogram[x[i + static_cast<std::size_t>(__builtin_ctz(bits))]];
+  }
+  for (; i < n; ++i)
+    if (x[i] >= low) ++histogram[x[i]];
+}
+
 // q[x] for 32 byte lanes: sixteen in-lane 16-entry shuffles, one per high nibble.
 struct Q256 {
   __m256i t[16];
@@ -135,13 +255,51 @@ struct Q256 {
   }
 };
 
-std::size_t rank_test_u8(const std::uint8_t* x, std::size_t lo, std::size_t hi, int train,
-                         int guard, int rank, const std::uint8_t* q, int never_max,
+// count - (x_j > level ? -1 : 0) on bytes biased by 0x80, where the signed
+// compare is the unsigned one: one compare and one subtraction per cell.
+inline __m256i tally_above(__m256i count, __m256i xj_biased, __m256i level_biased) {
+  return _mm256_sub_epi8(count, _mm256_cmpgt_epi8(xj_biased, level_biased));
+}
+
+// OS for the 32 cells at `cut`, whose windows are `left` and `right` (t cells
+// each): the rank-th smallest is <= level iff at least `rank` cells are <=
+// level. Biased: left and right point into bytes biased by 0x80 and the
+// cells above level are counted (at most 2t - rank of them).
+template <bool Biased>
+inline __m256i rank_hits(const Q256& lookup, const std::uint8_t* cut_cells, const std::uint8_t* left,
+                         const std::uint8_t* right, std::size_t t, __m256i need) {
+  const __m256i level = lookup(load8(cut_cells));
+  const __m256i bias = _mm256_set1_epi8(static_cast<char>(0x80));
+  const __m256i level_b = _mm256_xor_si256(level, bias);
+  const auto add = [&](__m256i count, const std::uint8_t* cell) {
+    return Biased ? tally_above(count, load8(cell), level_b) : tally(count, load8(cell), level);
+  };
+  // Four independent counts (each side split in two) in registers, so the
+  // additions are not one serial chain.
+  __m256i c0 = _mm256_setzero_si256(), c1 = c0, c2 = c0, c3 = c0;
+  std::size_t j = 0;
+  for (; j + 2 <= t; j += 2) {
+    c0 = add(c0, left + j);
+    c1 = add(c1, left + j + 1);
+    c2 = add(c2, right + j);
+    c3 = add(c3, right + j + 1);
+  }
+  if (j < t) {
+    c0 = add(c0, left + j);
+    c2 = add(c2, right + j);
+  }
+  const __m256i total = _mm256_add_epi8(_mm256_add_epi8(c0, c1), _mm256_add_epi8(c2, c3));
+  if constexpr (Biased) return _mm256_cmpeq_epi8(_mm256_min_epu8(total, need), total);  // total <= need
+  return _mm256_cmpeq_epi8(_mm256_max_epu8(total, need), total);                         // total >= need
+}
+
+// Cells [lo, hi) in whole vectors of 32, the last one overlapping; `left(i)`
+// and `right(i)` give the windows of the vector at i.
+template <bool Biased, class Left, class Right>
+std::size_t rank_vectors(const std::uint8_t* x, std::size_t lo, std::size_t hi, std::size_t t,
+                         const Q256& lookup, __m256i need, int never_max, Left left, Right right,
                          std::uint8_t* mask) {
-  const Q256 lookup(q);
-  const std::size_t t = static_cast<std::size_t>(train), g = static_cast<std::size_t>(guard);
   const __m256i one = _mm256_set1_epi8(1);
-  const __m256i need = _mm256_set1_epi8(static_cast<char>(rank));
   const __m256i above = _mm256_set1_epi8(static_cast<char>(never_max + 1));  // x >= never_max + 1
   std::size_t i = lo;
   for (; i < hi; i += 32) {
@@ -149,30 +307,48 @@ std::size_t rank_test_u8(const std::uint8_t* x, std::size_t lo, std::size_t hi, 
       if (hi - lo < 32) break;
       i = hi - 32;
     }
-    const __m256i cut = load8(x + i);
-    const __m256i level = lookup(cut);
-    // Four independent counts (each side split in two) in registers, so the
-    // additions are not one serial chain.
-    __m256i c0 = _mm256_setzero_si256(), c1 = c0, c2 = c0, c3 = c0;
-    const std::uint8_t* left = x + i - g - t;
-    const std::uint8_t* right = x + i + g + 1;
-    std::size_t j = 0;
-    for (; j + 2 <= t; j += 2) {
-      c0 = tally(c0, load8(left + j), level);
-      c1 = tally(c1, load8(left + j + 1), level);
-      c2 = tally(c2, load8(right + j), level);
-      c3 = tally(c3, load8(right + j + 1), level);
+    __m256i hit = rank_hits<Biased>(lookup, x + i, left(i), right(i), t, need);
+    if (never_max >= 0) {
+      const __m256i cut = load8(x + i);
+      hit = _mm256_and_si256(hit, _mm256_cmpeq_epi8(_mm256_max_epu8(cut, above), cut));
     }
-    if (j < t) {
-      c0 = tally(c0, load8(left + j), level);
-      c2 = tally(c2, load8(right + j), level);
-    }
-    const __m256i total = _mm256_add_epi8(_mm256_add_epi8(c0, c1), _mm256_add_epi8(c2, c3));
-    __m256i hit = _mm256_cmpeq_epi8(_mm256_max_epu8(total, need), total);
-    if (never_max >= 0) hit = _mm256_and_si256(hit, _mm256_cmpeq_epi8(_mm256_max_epu8(cut, above), cut));
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(mask + i), _mm256_and_si256(hit, one));
   }
   return i;
+}
+
+// The biased copy is made a chunk of cells at a time, in a buffer on the stack.
+constexpr std::size_t kRankChunk = 2048;  // cells under test per chunk (the last one up to 32 more)
+constexpr std::size_t kRankReach = 512;   // train + guard up to which the biased copy is used
+
+std::size_t rank_test_u8(const std::uint8_t* x, std::size_t lo, std::size_t hi, int train,
+                         int guard, int rank, const std::uint8_t* q, int never_max,
+                         std::uint8_t* mask) {
+  const Q256 lookup(q);
+  const std::size_t t = static_cast<std::size_t>(train), g = static_cast<std::size_t>(guard);
+  if (t + g > kRankReach || hi - lo < 32) {
+    const __m256i need = _mm256_set1_epi8(static_cast<char>(rank));
+    return rank_vectors<false>(
+        x, lo, hi, t, lookup, need, never_max, [&](std::size_t i) { return x + i - g - t; },
+        [&](std::size_t i) { return x + i + g + 1; }, mask);
+  }
+  alignas(32) std::uint8_t biased[kRankChunk + 32 + 2 * kRankReach + 32];
+  const __m256i bias = _mm256_set1_epi8(static_cast<char>(0x80));
+  const __m256i most_above = _mm256_set1_epi8(static_cast<char>(2 * train - rank));
+  for (std::size_t c0 = lo; c0 < hi;) {
+    const std::size_t c1 = hi - c0 < kRankChunk + 32 ? hi : c0 + kRankChunk;
+    const std::size_t base = c0 - g - t, n = c1 + g + t - base;  // the chunk's window cells
+    std::size_t k = 0;
+    for (; k + 32 <= n; k += 32)
+      _mm256_store_si256(reinterpret_cast<__m256i*>(biased + k), _mm256_xor_si256(load8(x + base + k), bias));
+    for (; k < n; ++k) biased[k] = static_cast<std::uint8_t>(x[base + k] ^ 0x80u);
+    rank_vectors<true>(
+        x, c0, c1, t, lookup, most_above, never_max,
+        [&](std::size_t i) { return biased + (i - g - t - base); },
+        [&](std::size_t i) { return biased + (i + g + 1 - base); }, mask);
+    c0 = c1;
+  }
+  return hi;
 }
 
 // U vectors of cells at i, i + 4, ...: independent accumulators so the
@@ -319,8 +495,8 @@ std::size_t limit_test_u64(const std::uint8_t* x, const std::uint64_t* p, std::s
 }  // namespace
 
 const RowOps& avx2_row_ops() {
-  static const RowOps ops{prefix_u16, limit_test_u16, prefix_u64, limit_test_u64, rank_test_u8,
-                          direct_test_f64};
+  static const RowOps ops{prefix_u16,   limit_test_u16,  prefix_u64,     limit_test_u64,
+                          rank_test_u8, direct_test_f64, line_screen_u16, histogram_at_least_u8};
   return ops;
 }
 

@@ -333,7 +333,7 @@ std::size_t direct_test_f64(const double* v, std::size_t lo, std::size_t hi, int
 
 const RowOps& avx512_row_ops() {
   static const RowOps ops{prefix_u16, limit_test_u16, prefix_u64, limit_test_u64, rank_test_u8,
-                          direct_test_f64};
+                          direct_test_f64, nullptr, nullptr};  // the limit tables; SWAR k-strongest
   return ops;
 }
 

@@ -5,7 +5,7 @@ namespace bfar::cpu {
 // __builtin_cpu_supports reads CPUID once (libgcc) and accounts for the OS
 // having enabled the AVX / AVX-512 register state (XCR0).
 bool cpu_supports_avx2() noexcept {
-  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("bmi") &&
+  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi") &&
          __builtin_cpu_supports("bmi2") && __builtin_cpu_supports("popcnt");
 }
 

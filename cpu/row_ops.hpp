@@ -23,6 +23,27 @@ struct LimitTest {
   double inv_cells = 0, a = 0, b = 0;
 };
 
+/// A screen of the CA/GO/SO test by lines in the count domain (line_screen.hpp
+/// builds it; docs/architecture.md, *The exactness contract*). With U the
+/// window statistic of the raw counts and r_k = x - slope[k] * U in float:
+///   * a cell is *kept* when r_k > keep_above[k] for every line k, and rejected
+///     (mask 0, surely not a detection) otherwise;
+///   * `exact` (raw domain, one line): a kept cell with r_0 > detect_above is
+///     surely a detection (mask 1);
+///   * every other kept cell is *undecided*: its index is returned and the
+///     caller decides it with the exact integer test.
+struct LineScreen {
+  static constexpr int kMaxLines = 3;
+  int lines = 0;  ///< 1 .. kMaxLines
+  bool exact = false;
+  float slope[kMaxLines] = {};
+  float keep_above[kMaxLines] = {};
+  float detect_above = 0;
+  /// Cells with x < first_kept are rejected by a line of slope 0 (0: no such
+  /// line; 256: every cell). Only when not `exact`.
+  int first_kept = 0;
+};
+
 /// Each test processes [lo, hi) in whole vectors of its width W, the last one
 /// overlapping its predecessor, and returns hi — or lo when hi - lo < W, in
 /// which case the caller does those cells with the reference arithmetic.
@@ -66,6 +87,21 @@ struct RowOps {
   std::size_t (*direct_test_f64)(const double* v, std::size_t lo, std::size_t hi, int train,
                                  int guard, WindowStat stat, double inv_cells, double a, double b,
                                  std::uint8_t* mask);
+
+  /// The line screen on the uint16 prefix sums of the counts (prefix_u16), for
+  /// i in [lo, hi) with full windows: mask[i] = 1 for sure detections, 0
+  /// otherwise; the undecided cells are appended to `undecided` (room for hi -
+  /// lo indices, ascending, each once) and counted in `*undecided_count`. Null
+  /// where an ISA does not provide it (the driver then uses limit_test_*).
+  std::size_t (*line_screen_u16)(const std::uint8_t* x, const std::uint16_t* p, std::size_t lo,
+                                 std::size_t hi, int train, int guard, WindowStat stat,
+                                 const LineScreen& screen, std::uint8_t* mask,
+                                 std::uint32_t* undecided, std::size_t* undecided_count);
+
+  /// k-strongest's histogram: ++histogram[x[i]] for every i < n with x[i] >=
+  /// low (256 entries). Null where an ISA does not provide it.
+  void (*histogram_at_least_u8)(const std::uint8_t* x, std::size_t n, std::uint8_t low,
+                                std::uint32_t* histogram);
 };
 
 /// The row primitives of each ISA; call only where cpu_supports_*() is true.

@@ -12,10 +12,12 @@
 #include <array>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "bfar/cpu/row_ops.hpp"
 #include "bfar/cpu/cpu_backends.hpp"
+#include "bfar/cpu/line_screen.hpp"
 #include "bfar/core/estimator_tables.hpp"
 #include "bfar/core/reference_rows.hpp"
 
@@ -27,7 +29,7 @@ using reference::RowU8;
 using reference::RowU8Direct;
 
 // How a uint8 scan's full-window cells are evaluated.
-enum class U8Path { limit16, limit64, rank8, reference, level, kstrongest };
+enum class U8Path { lines, limit16, limit64, rank8, reference, level, kstrongest };
 
 class SimdKernel final : public Kernel {
  public:
@@ -75,6 +77,11 @@ class SimdKernel final : public Kernel {
 
   void choose_u8_path() {
     const bool small_window = 2 * c_.train <= 254;
+    // The full-window estimate of CA averages 2*train cells; GO and SO one side's train cells.
+    cells_in_mean_ = c_.estimator == EstimatorKind::ca ? 2 * c_.train : c_.train;
+    // c_m of every window size, so the cells at the range ends divide nothing.
+    factors_.assign(static_cast<std::size_t>(c_.full_window_cells()) + 1, 0.0);
+    for (std::size_t m = 1; m < factors_.size(); ++m) factors_[m] = reference::mean_factor(table_, m);
     switch (c_.detector) {
       case DetectorKind::fixed: u8_path_ = U8Path::level; break;
       case DetectorKind::kstrongest: u8_path_ = U8Path::kstrongest; break;
@@ -82,12 +89,13 @@ class SimdKernel final : public Kernel {
       case DetectorKind::cfar:
         if (c_.estimator == EstimatorKind::tm) u8_path_ = U8Path::reference;
         else if (c_.estimator == EstimatorKind::os) u8_path_ = small_window ? U8Path::rank8 : U8Path::reference;
+        else if (small_window && ops_.line_screen_u16 != nullptr &&
+                 (screen_ = make_line_screen(c_, table_, cells_in_mean_)))
+          u8_path_ = U8Path::lines;
         else if (c_.domain == Domain::raw && small_window) u8_path_ = U8Path::limit16;
         else u8_path_ = U8Path::limit64;
         break;
     }
-    // The full-window estimate of CA averages 2*train cells; GO and SO one side's train cells.
-    cells_in_mean_ = c_.estimator == EstimatorKind::ca ? 2 * c_.train : c_.train;
     stat_ = c_.estimator == EstimatorKind::go   ? WindowStat::max_side
             : c_.estimator == EstimatorKind::so ? WindowStat::min_side
                                                 : WindowStat::sum;
@@ -101,6 +109,7 @@ class SimdKernel final : public Kernel {
                        c_.detector == DetectorKind::cfar ? 0.0 : c_.offset};
         break;
       }
+      case U8Path::lines:  // the undecided cells take the exact test
       case U8Path::limit64:
         limit64_ = reference::mean_limits(c_, table_, cells_in_mean_);
         break;
@@ -154,7 +163,7 @@ class SimdKernel final : public Kernel {
     }
     // Cells with truncated windows, then the full windows, then what the
     // vectors left (nothing, unless the region is narrower than a vector).
-    if (u8_path_ == U8Path::limit16) {
+    if (u8_path_ == U8Path::limit16 || u8_path_ == U8Path::lines) {
       p16_.resize(bins + 1);
       ops_.prefix_u16(x, bins, p16_.data());
     }
@@ -165,6 +174,14 @@ class SimdKernel final : public Kernel {
         done = ops_.limit_test_u16(x, p16_.data(), f0, f1, c_.train, c_.guard, stat_, limit_test_,
                                    mask);
         break;
+      case U8Path::lines: {
+        undecided_.resize(bins);
+        std::size_t open = 0;
+        done = ops_.line_screen_u16(x, p16_.data(), f0, f1, c_.train, c_.guard, stat_, *screen_,
+                                    mask, undecided_.data(), &open);
+        exact_cells_u8(x, undecided_.data(), open, mask);
+        break;
+      }
       case U8Path::rank8:
         done = ops_.rank_test_u8(x, f0, f1, c_.train, c_.guard, rank_, q_.data(), never_max_, mask);
         break;
@@ -179,30 +196,31 @@ class SimdKernel final : public Kernel {
 
   void edge_cells_u8(const std::uint8_t* x, std::size_t bins, std::size_t begin, std::size_t end,
                      std::uint8_t* mask) {
+    const bool raw_prefix = u8_path_ == U8Path::limit16 ||
+                            (u8_path_ == U8Path::lines && c_.domain == Domain::raw);
     if (u8_path_ == U8Path::rank8) rank_cells_u8(x, bins, begin, end, mask);
-    else if (u8_path_ == U8Path::limit16) prefix_cells_u16(x, bins, begin, end, mask);
+    else if (raw_prefix) prefix_cells_u16(x, bins, begin, end, mask);
+    else if (u8_path_ == U8Path::lines) local_sum_cells_u8(x, bins, begin, end, mask);
     else reference_cells_u8(x, bins, begin, end, mask);
   }
 
-  // CA/GO/SO (raw domain) cell by cell from the uint16 prefix sums: the same
-  // integer sums and the same double expression as reference::estimate.
-  void prefix_cells_u16(const std::uint8_t* x, std::size_t bins, std::size_t begin,
-                        std::size_t end, std::uint8_t* mask) const {
-    const std::uint16_t* p = p16_.data();
+  // CA/GO/SO cell by cell from exact window sums sum(begin, end) of the
+  // fixed-point values: the same integer sums and the same double expression
+  // as reference::estimate.
+  template <class Sum>
+  void sum_cells_u8(const std::uint8_t* x, std::size_t bins, std::size_t begin, std::size_t end,
+                    std::uint8_t* mask, const Sum& sum) const {
     const int min_cells = c_.resolved_min_train_cells();
-    const auto sum = [p](std::size_t b, std::size_t e) {
-      return static_cast<std::uint16_t>(p[e] - p[b]);
-    };
-    const auto mean = [this](std::uint32_t u, std::size_t m) {
-      return static_cast<double>(u) * reference::mean_factor(table_, m);
+    const auto mean = [this](std::uint64_t u, std::size_t m) {
+      return static_cast<double>(u) * factors_[m];  // reference::mean_factor(table_, m)
     };
     for (std::size_t i = begin; i < end; ++i) {
       const WindowRanges w = window_ranges(i, bins, c_.train, c_.guard);
       const WindowCells cells = w.cells();
       mask[i] = 0;
       if (cells.total() < min_cells) continue;
-      const std::uint32_t left = sum(w.left_begin, w.left_end);
-      const std::uint32_t right = sum(w.right_begin, w.right_end);
+      const std::uint64_t left = sum(w.left_begin, w.left_end);
+      const std::uint64_t right = sum(w.right_begin, w.right_end);
       double z;
       if (c_.estimator == EstimatorKind::ca || cells.left == 0 || cells.right == 0) {
         z = mean(left + right, static_cast<std::size_t>(cells.total()));
@@ -211,7 +229,66 @@ class SimdKernel final : public Kernel {
         const double r = mean(right, static_cast<std::size_t>(cells.right));
         z = c_.estimator == EstimatorKind::go ? std::max(l, r) : std::min(l, r);
       }
-      mask[i] = x[i] > reference::threshold_of(c_, z);
+      mask[i] = table_.value[x[i]] > reference::threshold_of(c_, z);
+    }
+  }
+
+  // Raw domain: the sums from the uint16 prefix sums of the row.
+  void prefix_cells_u16(const std::uint8_t* x, std::size_t bins, std::size_t begin,
+                        std::size_t end, std::uint8_t* mask) const {
+    const std::uint16_t* p = p16_.data();
+    sum_cells_u8(x, bins, begin, end, mask, [p](std::size_t b, std::size_t e) {
+      return std::uint64_t{static_cast<std::uint16_t>(p[e] - p[b])};
+    });
+  }
+
+  // Any domain: the sums from uint64 prefix sums of just the bins these
+  // cells' windows reach (the range ends are a few windows long).
+  void local_sum_cells_u8(const std::uint8_t* x, std::size_t bins, std::size_t begin,
+                          std::size_t end, std::uint8_t* mask) {
+    if (begin >= end) return;
+    const std::size_t reach = static_cast<std::size_t>(c_.train + c_.guard);
+    const std::size_t lo = begin > reach ? begin - reach : 0, hi = std::min(bins, end + reach + 1);
+    p64_.resize(hi - lo + 1);
+    p64_[0] = 0;
+    for (std::size_t j = lo; j < hi; ++j) p64_[j - lo + 1] = p64_[j - lo] + table_.fixed[x[j]];
+    const std::uint64_t* p = p64_.data();
+    sum_cells_u8(x, bins, begin, end, mask,
+                 [p, lo](std::size_t b, std::size_t e) { return p[e - lo] - p[b - lo]; });
+  }
+
+  // The cells the line screen left undecided (full windows), with the exact
+  // test: the fixed-point window sums against the limit table. Undecided
+  // cells cluster (around targets), so each cell's side sums are moved from
+  // the previous cell's when that is closer than a window; modular uint64
+  // sums stay exact whatever the order of additions (domain.hpp).
+  void exact_cells_u8(const std::uint8_t* x, const std::uint32_t* cells, std::size_t n,
+                      std::uint8_t* mask) const {
+    const std::size_t t = static_cast<std::size_t>(c_.train), g = static_cast<std::size_t>(c_.guard);
+    const std::uint64_t* fixed = table_.fixed.data();
+    const auto side = [&](std::size_t begin) {  // sum of fixed[x[j]], j in [begin, begin + t)
+      std::uint64_t sum = 0;
+      for (std::size_t j = begin; j < begin + t; ++j) sum += fixed[x[j]];
+      return sum;
+    };
+    std::size_t at = 0;  // the cell the sums belong to (none yet: k == 0)
+    std::uint64_t left = 0, right = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t i = cells[k];
+      if (k > 0 && i - at < t) {
+        for (std::size_t j = at; j < i; ++j) {  // both windows move one cell right per step
+          left += fixed[x[j - g]] - fixed[x[j - g - t]];
+          right += fixed[x[j + g + t + 1]] - fixed[x[j + g + 1]];
+        }
+      } else {
+        left = side(i - g - t);
+        right = side(i + g + 1);
+      }
+      at = i;
+      const std::uint64_t u = stat_ == WindowStat::sum        ? left + right
+                              : stat_ == WindowStat::max_side ? std::max(left, right)
+                                                              : std::min(left, right);
+      mask[i] = u < limit64_[x[i]];
     }
   }
 
@@ -307,14 +384,17 @@ class SimdKernel final : public Kernel {
   // k-strongest by histogram: the k-th largest value tau, all cells above it,
   // and the farthest cells equal to it — the oracle's order (value, then the
   // farther bin), without sorting. Candidates (x >= lowest) are a few
-  // percent of a Navtech row, so eight cells at a time are first tested for
-  // any byte that may be one (SWAR), and only those words are looked at.
+  // percent of a Navtech row, so the ISA's histogram_at_least_u8 visits only
+  // them; without it, eight cells at a time are first tested for any byte
+  // that may be one (SWAR), and only those words are looked at.
   void kstrongest_u8(const std::uint8_t* x, std::size_t g0, std::size_t g1, std::uint8_t* mask) {
     const int lowest = kstrongest_lowest_;  // smallest x with v(x) >= z_min
     std::array<std::uint32_t, 256> histogram{};
     const std::uint8_t low = static_cast<std::uint8_t>(std::min(lowest, 255));
     std::size_t i = g0;
-    if (lowest <= 255) {
+    if (lowest <= 255 && ops_.histogram_at_least_u8 != nullptr) {
+      ops_.histogram_at_least_u8(x + g0, g1 - g0, low, histogram.data());
+    } else if (lowest <= 255) {
       for (; i + 8 <= g1; i += 8)
         if (may_reach(load_word(x + i), low))
           for (std::size_t j = i; j < i + 8; ++j)
@@ -451,16 +531,19 @@ class SimdKernel final : public Kernel {
   const RowOps& ops_;
   const DomainTable& table_;
   std::vector<Estimator> estimators_;  ///< by number of training cells
+  std::vector<double> factors_;        ///< mean_factor by number of cells
   U8Path u8_path_ = U8Path::reference;
   WindowStat stat_ = WindowStat::sum;
   int cells_in_mean_ = 1;
   std::array<std::uint16_t, 256> limit16_{};
   std::array<std::uint64_t, 256> limit64_{};
   LimitTest limit_test_;
+  std::optional<LineScreen> screen_;
   std::array<std::uint8_t, 256> q_{};
   int rank_ = 1, never_max_ = -1, level_min_ = 256, kstrongest_lowest_ = 256;
   // Scratch, sized on first use.
   std::vector<std::uint16_t> p16_;
+  std::vector<std::uint32_t> undecided_;
   std::vector<std::uint64_t> p64_;
   std::vector<std::uint8_t> row_mask_, window_u8_;
   std::vector<double> mapped_, window_f64_;
@@ -497,7 +580,7 @@ const Backend& avx512_backend() {
 }
 
 const Backend& avx2_backend() {
-  static const SimdBackend backend("avx2", "AVX2: uint16 prefix sums, double thresholds",
+  static const SimdBackend backend("avx2", "AVX2: uint16 prefix sums, float line screen, exact fix-up",
                                    cpu_supports_avx2, avx2_row_ops);
   return backend;
 }
