@@ -1,10 +1,11 @@
-// Every compiled, supported backend against the scalar oracle (Highway-style:
-// each backend is a test parameter), and the oracle against a naive
-// per-cell implementation. uint8 masks must be bit-identical.
+// Every compiled backend but the oracle against the scalar oracle (Highway-
+// style: each backend is a test parameter; one this machine cannot run is
+// reported SKIPPED), and the oracle against a naive per-cell implementation.
+// uint8 masks must be bit-identical.
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstring>
+#include <array>
 #include <random>
 #include <string>
 
@@ -13,6 +14,7 @@
 #include "bfar/detector/registry.hpp"
 #include "compiled_backends.hpp"
 #include "naive_reference.hpp"
+#include "same_bits.hpp"
 #include "test_scans.hpp"
 
 namespace bfar {
@@ -99,16 +101,12 @@ void expect_uint8_parity(const std::string& backend_name, const OutputRequest& r
       ASSERT_EQ(actual.mask, expected.mask) << where;
     }
     ASSERT_EQ(actual.points, expected.points) << where;
-    // Maps compare as bit patterns (NaN where untested).
+    // Maps compare as bit patterns (NaN where untested), sizes first.
     if (request.threshold) {
-      ASSERT_EQ(0, std::memcmp(actual.threshold.data(), expected.threshold.data(),
-                               expected.threshold.size() * sizeof(float)))
-          << where;
+      ASSERT_TRUE(test::same_bits(actual.threshold, expected.threshold)) << where;
     }
     if (request.noise) {
-      ASSERT_EQ(0, std::memcmp(actual.noise.data(), expected.noise.data(),
-                               expected.noise.size() * sizeof(float)))
-          << where;
+      ASSERT_TRUE(test::same_bits(actual.noise, expected.noise)) << where;
     }
   }
 }
@@ -147,6 +145,86 @@ TEST_P(BackendParity, FullSizeScansForEveryEstimator) {
     }
 }
 
+// Windows wider than 127 cells per side: the vector kernels' uint16 sums
+// hold 254 cells, so above that they take the 64-bit and reference paths;
+// both sides of the switch are drawn.
+TEST_P(BackendParity, WideWindowsOnBothSidesOfThe127CellSwitch) {
+  std::mt19937_64 rng(314);
+  const auto pick = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  for (int trial = 0; trial < 60; ++trial) {
+    DetectorConfig c = random_config(rng);
+    if (c.detector == DetectorKind::kstrongest || c.detector == DetectorKind::fixed)
+      c.detector = DetectorKind::bfar;
+    c.train = trial % 2 ? pick(100, 127) : pick(128, 200);
+    c.min_train_cells = pick(1, 2 * c.train);
+    c.rank = pick(1, 2 * c.train);
+    c.trim_lo = pick(0, c.train - 1);
+    c.trim_hi = pick(0, 2 * c.train - 1 - c.trim_lo);
+    c.min_range_m = 0.0;
+    c.max_range_m = 1e9;
+    const std::size_t bins = static_cast<std::size_t>(pick(2 * c.train, 1500));
+    const ScanU8 scan = trial % 2 ? test::navtech_like(3, bins, static_cast<std::uint64_t>(trial))
+                                  : test::random_u8(3, bins, static_cast<std::uint64_t>(trial), 0, 40);
+    Detector oracle(c, scalar_backend(), OutputRequest{true, false, false});
+    Detector backend(c, GetParam(), OutputRequest{true, false, false});
+    Detections expected, actual;
+    oracle.detect(scan.view(), expected);
+    backend.detect(scan.view(), actual);
+    ASSERT_EQ(actual.mask, expected.mask) << "trial " << trial << ": " << describe(c) << " on 3x" << bins;
+  }
+}
+
+// Cells exactly at the threshold and a few ulps either side, in every domain:
+// a cut x among windows of y, with b chosen so that T = a Z + b lands on
+// value[x] for the windows that hold only y, then moved by ulps of value[x].
+// Float fast paths must defer these cells to the exact test.
+TEST_P(BackendParity, CellsAtTheThresholdEdge) {
+  std::mt19937_64 rng(4242);
+  const auto pick = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  for (auto domain : {Domain::raw, Domain::amplitude, Domain::power})
+    for (auto estimator : {EstimatorKind::ca, EstimatorKind::go, EstimatorKind::so})
+      for (int trial = 0; trial < 4; ++trial) {
+        const DomainTable& table = domain_table(domain);
+        DetectorConfig c;
+        c.detector = DetectorKind::bfar;
+        c.estimator = estimator;
+        c.domain = domain;
+        c.train = std::array{3, 10, 20, 64}[static_cast<std::size_t>(trial)];
+        c.guard = pick(0, 2);
+        c.scale = pick(0, 1) ? 1.0 : 0.75;
+        const int y = pick(0, 100), x = pick(y + 1, 200);
+        const int m = estimator == EstimatorKind::ca ? 2 * c.train : c.train;
+        const double z = static_cast<double>(table.fixed[static_cast<std::size_t>(y)] *
+                                              static_cast<std::uint64_t>(m)) *
+                         (table.unit / static_cast<double>(m));
+        const double v = table.value[static_cast<std::size_t>(x)];
+        const double ulp = std::nextafter(v, 2 * v + 1) - v;
+        // Row 0: only y but one x in the middle (a pure window); the other
+        // rows: y with x and y + 1 sprinkled in, so windows vary near it.
+        const std::size_t bins = 8 * static_cast<std::size_t>(c.train + c.guard) + 64;
+        ScanU8 scan = ScanU8::zeros(4, bins);
+        for (std::size_t a = 0; a < scan.azimuths; ++a)
+          for (std::size_t i = 0; i < bins; ++i) {
+            const int r = pick(0, 99);
+            scan.at(a, i) = static_cast<std::uint8_t>(a == 0 ? y : r < 6 ? x : r < 30 ? y + 1 : y);
+          }
+        scan.at(0, bins / 2) = static_cast<std::uint8_t>(x);
+        bool detected = false, missed = false;
+        for (int step = -3; step <= 3; ++step) {
+          c.offset = v - c.scale * z + step * ulp;
+          Detector oracle(c, scalar_backend(), OutputRequest{true, false, false});
+          Detector backend(c, GetParam(), OutputRequest{true, false, false});
+          Detections expected, actual;
+          oracle.detect(scan.view(), expected);
+          backend.detect(scan.view(), actual);
+          ASSERT_EQ(actual.mask, expected.mask) << describe(c) << ", x " << x << ", y " << y;
+          (expected.mask[bins / 2] ? detected : missed) = true;
+        }
+        // The sweep crossed the edge: the test reached the cells it is about.
+        EXPECT_TRUE(detected && missed) << describe(c) << ", x " << x << ", y " << y;
+      }
+}
+
 // float32: a cell may differ from the oracle only if its value lies within
 // a relative 1e-9 of the oracle's threshold (the vector path sums in the same
 // order, so today there are none); differences are counted.
@@ -178,7 +256,9 @@ TEST_P(BackendParity, Float32DiffersOnlyAtTheThreshold) {
   EXPECT_LE(differing, cells / 1000000 + 1) << differing << " of " << cells << " cells differ";
 }
 
-INSTANTIATE_TEST_SUITE_P(Compiled, BackendParity, ::testing::ValuesIn(test::compiled_backend_names()),
+// A build with the oracle only (no SIMD, no OpenCL) has nothing to compare.
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(BackendParity);
+INSTANTIATE_TEST_SUITE_P(Compiled, BackendParity, ::testing::ValuesIn(test::fast_backend_names()),
                          [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
 
 }  // namespace

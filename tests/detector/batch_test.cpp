@@ -17,7 +17,6 @@
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
-#include <cstring>
 #include <limits>
 #include <new>
 #include <optional>
@@ -30,6 +29,7 @@
 #include "bfar/core/error.hpp"
 #include "bfar/detector/registry.hpp"
 #include "compiled_backends.hpp"
+#include "same_bits.hpp"
 
 // ---------------------------------------------------------------------------
 // Counting replacements of every global allocation function. They count in
@@ -176,12 +176,7 @@ std::vector<DetectorConfig> configs() {
 
 const OutputRequest kAllOutputs{true, true, true};
 
-bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
-  // Empty maps have null data(); memcmp on a null pointer is undefined even
-  // for size 0 (UBSan reports it), so they are compared by size alone.
-  if (a.size() != b.size()) return false;
-  return a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
-}
+using test::same_bits;
 
 /// outs[i] must be exactly what a fresh Detector gives on scans[i].
 template <class T>
@@ -293,25 +288,33 @@ TEST_P(BatchParity, NoAllocationOnceWarm) {
   for (const DetectorConfig& config : configs()) {
     BatchDetector batch(config, backend(), kAllOutputs, threads());
     std::vector<Detections> outs_u8, outs_f32;
-    const long long before_warm_up = g_news.load();
-    // Warm up until a whole batch allocates nothing (at least twice): a
-    // oneTBB worker that joins the arena late allocates its own state once;
-    // an allocation per scan would never settle, and the test fails below.
-    for (int warm_up = 0; warm_up < 10; ++warm_up) {
-      const long long at = g_news.load();
-      batch.detect(std::span(views_u8), outs_u8);
-      batch.detect(std::span(views_f32), outs_f32);
-      if (warm_up >= 1 && g_news.load() == at) break;
-    }
-    // The counter sees the library's allocations (outputs, scratch): it can fail.
-    ASSERT_GT(g_news.load() - before_warm_up, 0) << describe(config);
-
-    const long long news = g_news.load(), deletes = g_deletes.load();
+    const long long before = g_news.load();
     batch.detect(std::span(views_u8), outs_u8);
     batch.detect(std::span(views_f32), outs_f32);
-    const long long batch_news = g_news.load() - news, batch_deletes = g_deletes.load() - deletes;
-    EXPECT_EQ(batch_news, 0) << describe(config);
-    EXPECT_EQ(batch_deletes, 0) << describe(config);
+    // The counter sees the library's allocations (outputs, scratch): it can fail.
+    ASSERT_GT(g_news.load() - before, 0) << describe(config);
+
+    // Once warm, a batch allocates nothing. What else allocates is one-off,
+    // whenever it happens: a oneTBB worker that joins the arena late (on a
+    // busy machine, any batch) allocates its own state once. So, instead of
+    // guessing when warm-up ends, look for kQuiet consecutive batches that
+    // allocate and free nothing within kBatches: an allocation per scan or
+    // per batch never gives such a run, while fewer than kOneOffs one-off
+    // allocations cannot break up kBatches >= (kOneOffs + 1) * kQuiet batches.
+    constexpr int kQuiet = 3, kOneOffs = 12, kBatches = (kOneOffs + 1) * kQuiet;
+    int quiet = 0, batches = 0;
+    long long last_news = 0, last_deletes = 0;
+    for (; batches < kBatches && quiet < kQuiet; ++batches) {
+      const long long news = g_news.load(), deletes = g_deletes.load();
+      batch.detect(std::span(views_u8), outs_u8);
+      batch.detect(std::span(views_f32), outs_f32);
+      last_news = g_news.load() - news;
+      last_deletes = g_deletes.load() - deletes;
+      quiet = last_news == 0 && last_deletes == 0 ? quiet + 1 : 0;
+    }
+    EXPECT_EQ(quiet, kQuiet) << describe(config) << ": no " << kQuiet << " quiet batches in "
+                             << batches << "; the last made " << last_news << " allocations and "
+                             << last_deletes << " frees";
     expect_matches_detector(config, backend(), views_u8, outs_u8, "warm uint8");
   }
 }

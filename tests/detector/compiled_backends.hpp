@@ -20,6 +20,16 @@ inline std::vector<std::string> compiled_backend_names() {
   return names;
 }
 
+/// The compiled backends that are checked against the scalar oracle: all but
+/// the oracle itself (which is checked against the naive implementation,
+/// naive_reference.hpp, instead of against itself).
+inline std::vector<std::string> fast_backend_names() {
+  std::vector<std::string> names;
+  for (const Backend* b : compiled_backends())
+    if (b->name() != scalar_backend().name()) names.emplace_back(b->name());
+  return names;
+}
+
 /// Call first in a test over `name`: skips it when the backend cannot run here.
 inline void skip_unless_supported(std::string_view name) {
   for (const Backend* b : compiled_backends()) {
