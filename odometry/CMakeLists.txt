@@ -4,6 +4,7 @@
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
 bfar_library(odometry SOURCES
+  association.cpp
   config.cpp
   cost_model.cpp
   costs.cpp
@@ -12,11 +13,11 @@ bfar_library(odometry SOURCES
   motion_compensation.cpp
   odometry.cpp
   registration.cpp
-  robust_loss.cpp
   se2.cpp
   spatial_hash.cpp
   surface_points.cpp
   PUBLIC_HEADERS
+  association.hpp
   config.hpp
   features.hpp
   keyframes.hpp

@@ -1,70 +1,164 @@
 #include "bfar/odometry/cost_model.hpp"
 
-#include <type_traits>
+#include <cmath>
+#include <limits>
 #include <vector>
 
 #include "bfar/odometry/costs.hpp"
+#include "bfar/odometry/robust_loss.hpp"
 
 namespace bfar::odometry {
 namespace {
 
-// What each cost reads of the pair (costs.hpp: p, q, and n or U).
-void bind(PointToLineCost& f, const SurfacePoint& source, const SurfacePoint& target) noexcept {
-  f.set(source.mean, target.mean, target.normal);
-}
-void bind(PointToPointCost& f, const SurfacePoint& source, const SurfacePoint& target) noexcept {
-  f.set(source.mean, target.mean);
-}
-void bind(PointToDistributionCost& f, const SurfacePoint& source,
-          const SurfacePoint& target) noexcept {
-  f.set(source.mean, target.mean, target.sqrt_info);
+// What each kind reads of the pair (costs.hpp: p, q, and n or U) and its
+// residual rows.
+struct LineKind {
+  static constexpr int kRows = 1;
+  struct Term {
+    Eigen::Vector2d p, q, n;
+  };
+  static Term term(const SurfacePoint& source, const SurfacePoint& target) noexcept {
+    return {source.mean, target.mean, target.normal};
+  }
+  static void evaluate(const Term& t, const double* x, const PoseRotation& rot, double* r,
+                       double* j) noexcept {
+    point_to_line(offset(x, rot, t.p, t.q), t.n, r, j);
+  }
+};
+
+struct PointKind {
+  static constexpr int kRows = 2;
+  struct Term {
+    Eigen::Vector2d p, q;
+  };
+  static Term term(const SurfacePoint& source, const SurfacePoint& target) noexcept {
+    return {source.mean, target.mean};
+  }
+  static void evaluate(const Term& t, const double* x, const PoseRotation& rot, double* r,
+                       double* j) noexcept {
+    point_to_point(offset(x, rot, t.p, t.q), r, j);
+  }
+};
+
+struct DistributionKind {
+  static constexpr int kRows = 2;
+  struct Term {
+    Eigen::Vector2d p, q;
+    Eigen::Matrix2d u;
+  };
+  static Term term(const SurfacePoint& source, const SurfacePoint& target) noexcept {
+    return {source.mean, target.mean, target.sqrt_info};
+  }
+  static void evaluate(const Term& t, const double* x, const PoseRotation& rot, double* r,
+                       double* j) noexcept {
+    point_to_distribution(offset(x, rot, t.p, t.q), t.u, r, j);
+  }
+};
+
+// |r|^2 as Ceres computes a block's squared norm (sum of squares in row order).
+template <int kRows>
+double squared(const double* r) noexcept {
+  double s = r[0] * r[0];
+  if constexpr (kRows == 2) s += r[1] * r[1];
+  return s;
 }
 
-template <class Cost, int kResiduals>
-class PooledCostModel final : public CostModel {
-  static_assert(std::is_base_of_v<ceres::SizedCostFunction<kResiduals, 3>, Cost>);
-  static_assert(kResiduals <= kMaxResiduals);
+// Ceres' correction of one block's rows for its loss (corrector.cc;
+// Triggs et al. eq. 10-11). The losses here (none, Huber, Cauchy, times
+// w >= 0) have rho'' <= 0 everywhere, where Ceres scales the Jacobian and
+// then the residual rows by sqrt(rho'), the order and arithmetic below.
+// Its curvature branch (rho'' > 0 and s > 0) is not reached by them; a
+// loss that reaches it fails the evaluation (NaN) rather than be
+// approximated. j may be null.
+template <int kRows>
+void correct(double s, const double rho[3], double* r, double* j) noexcept {
+  if (s != 0.0 && rho[2] > 0.0) {
+    r[0] = std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
+  const double sqrt_rho1 = std::sqrt(rho[1]);
+  if (j != nullptr) {
+    for (int k = 0; k < kRows * 3; ++k) j[k] *= sqrt_rho1;
+  }
+  for (int k = 0; k < kRows; ++k) r[k] *= sqrt_rho1;
+}
+
+template <class Kind>
+class FoldedCostModel final : public CostModel, public ceres::CostFunction {
+  static constexpr int kRows = Kind::kRows;
+  static_assert(kRows <= kMaxResiduals);
 
  public:
-  int residual_size() const noexcept override { return kResiduals; }
+  FoldedCostModel() { mutable_parameter_block_sizes()->push_back(3); }
 
-  ceres::CostFunction* cost(std::size_t m, const SurfacePoint& source,
-                            const SurfacePoint& target) override {
-    while (pool_.size() <= m) pool_.push_back(std::make_unique<Cost>());
-    bind(*pool_[m], source, target);
-    return pool_[m].get();
+  int residual_size() const noexcept override { return kRows; }
+  std::size_t size() const noexcept override { return terms_.size(); }
+
+  void clear(LossKind loss, double scale) noexcept override {
+    loss_kind_ = loss;
+    loss_scale_ = scale;
+    terms_.clear();
+    weights_.clear();
+    set_num_residuals(0);
   }
 
- protected:
-  const ceres::CostFunction& object(std::size_t m) const noexcept override { return *pool_[m]; }
+  void add(const SurfacePoint& source, const SurfacePoint& target, double weight) override {
+    terms_.push_back(Kind::term(source, target));
+    weights_.push_back(weight);
+    // Ceres reads num_residuals() at every evaluation (and rebuilds its
+    // program at every Solve), so the one block follows the round's size.
+    set_num_residuals(static_cast<int>(terms_.size()) * kRows);
+  }
+
+  ceres::CostFunction& cost() noexcept override { return *this; }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const double* x = parameters[0];
+    const PoseRotation rot(x[2]);
+    double* jacobian = jacobians != nullptr ? jacobians[0] : nullptr;
+    double sum = 0.0;
+    for (std::size_t m = 0; m < terms_.size(); ++m) {
+      double* r = residuals + m * kRows;
+      double* j = jacobian != nullptr ? jacobian + m * kRows * 3 : nullptr;
+      Kind::evaluate(terms_[m], x, rot, r, j);
+      const double s = squared<kRows>(r);
+      double rho[3];
+      weighted_rho(loss_kind_, loss_scale_, weights_[m], s, rho);
+      sum += rho[0];
+      correct<kRows>(s, rho, r, j);
+    }
+    rho_sum_ = sum;
+    return true;
+  }
+
+  std::size_t count_within(const double* x, double limit2) const noexcept override {
+    const PoseRotation rot(x[2]);
+    std::size_t n = 0;
+    for (const auto& term : terms_) {
+      double r[kRows];
+      Kind::evaluate(term, x, rot, r, nullptr);
+      if (squared<kRows>(r) <= limit2) ++n;
+    }
+    return n;
+  }
 
  private:
-  // unique_ptr: Ceres keeps pointers to the objects, which must not move
-  // when the pool grows.
-  std::vector<std::unique_ptr<Cost>> pool_;
+  LossKind loss_kind_ = LossKind::none;
+  double loss_scale_ = 1.0;
+  std::vector<typename Kind::Term> terms_;
+  std::vector<double> weights_;
 };
 
 }  // namespace
 
-double CostModel::squared_norm(std::size_t m, const double* x) const {
-  const double* parameters[] = {x};
-  double residual[kMaxResiduals] = {};
-  object(m).Evaluate(parameters, residual, nullptr);
-  double norm2 = 0.0;
-  for (int k = 0; k < residual_size(); ++k) norm2 += residual[k] * residual[k];
-  return norm2;
-}
-
 std::unique_ptr<CostModel> make_cost_model(CostKind kind) {
   switch (kind) {
-    case CostKind::p2l:
-      return std::make_unique<PooledCostModel<PointToLineCost, 1>>();
-    case CostKind::p2p:
-      return std::make_unique<PooledCostModel<PointToPointCost, 2>>();
-    case CostKind::p2d:
-      return std::make_unique<PooledCostModel<PointToDistributionCost, 2>>();
+    case CostKind::p2l: return std::make_unique<FoldedCostModel<LineKind>>();
+    case CostKind::p2p: return std::make_unique<FoldedCostModel<PointKind>>();
+    case CostKind::p2d: return std::make_unique<FoldedCostModel<DistributionKind>>();
   }
-  return std::make_unique<PooledCostModel<PointToPointCost, 2>>();
+  return std::make_unique<FoldedCostModel<PointKind>>();
 }
 
 }  // namespace bfar::odometry

@@ -26,8 +26,73 @@
 #include <ceres/sized_cost_function.h>
 
 #include <Eigen/Core>
+#include <cmath>
 
 namespace bfar::odometry {
+
+// The arithmetic of the three residuals, shared by the cost classes below
+// and by the registration's one residual block over all correspondences
+// (cost_model.hpp), so both compute the same bits. J is row-major, 3
+// columns; j may be null (residual only).
+
+/// cos and sin of the pose angle x[2], computed once per evaluation.
+struct PoseRotation {
+  double c = 1.0;
+  double s = 0.0;
+  explicit PoseRotation(double theta) noexcept : c(std::cos(theta)), s(std::sin(theta)) {}
+};
+
+/// d = R p + t - q and dRp/dtheta.
+struct Offset {
+  Eigen::Vector2d d;
+  Eigen::Vector2d d_theta;
+};
+
+inline Offset offset(const double* x, const PoseRotation& rot, const Eigen::Vector2d& p,
+                     const Eigen::Vector2d& q) noexcept {
+  const double c = rot.c, s = rot.s;
+  return {Eigen::Vector2d(c * p.x() - s * p.y() + x[0] - q.x(), s * p.x() + c * p.y() + x[1] - q.y()),
+          Eigen::Vector2d(-s * p.x() - c * p.y(), c * p.x() - s * p.y())};
+}
+
+/// P2L: r = n^T d, J = [n_x, n_y, n^T dRp/dtheta].
+inline void point_to_line(const Offset& o, const Eigen::Vector2d& n, double* r,
+                          double* j) noexcept {
+  r[0] = n.dot(o.d);
+  if (j == nullptr) return;
+  j[0] = n.x();
+  j[1] = n.y();
+  j[2] = n.dot(o.d_theta);
+}
+
+/// P2P: r = d, J = [I_2 | dRp/dtheta].
+inline void point_to_point(const Offset& o, double* r, double* j) noexcept {
+  r[0] = o.d.x();
+  r[1] = o.d.y();
+  if (j == nullptr) return;
+  j[0] = 1.0;
+  j[1] = 0.0;
+  j[2] = o.d_theta.x();
+  j[3] = 0.0;
+  j[4] = 1.0;
+  j[5] = o.d_theta.y();
+}
+
+/// P2D: r = U d, J = U [I_2 | dRp/dtheta].
+inline void point_to_distribution(const Offset& o, const Eigen::Matrix2d& u, double* r,
+                                  double* j) noexcept {
+  const Eigen::Vector2d ud = u * o.d;
+  r[0] = ud.x();
+  r[1] = ud.y();
+  if (j == nullptr) return;
+  const Eigen::Vector2d j_theta = u * o.d_theta;
+  j[0] = u(0, 0);
+  j[1] = u(0, 1);
+  j[2] = j_theta.x();
+  j[3] = u(1, 0);
+  j[4] = u(1, 1);
+  j[5] = j_theta.y();
+}
 
 /// P2L: r = n^T (R p + t - q).
 class PointToLineCost final : public ceres::SizedCostFunction<1, 3> {

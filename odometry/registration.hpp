@@ -3,28 +3,28 @@
 //
 // Round k (k = 0 .. max_rounds-1), from the current estimate T = T_{world<-scan},
 // in four steps:
-//  1. associate: every source surface point i, moved by T (mean R mu_i + t,
-//     normal R n_i), is matched in EVERY keyframe of the window to the
-//     nearest target j with |R mu_i + t - q_j| <= D and R n_i . n_j >=
-//     cos(normal gate); D = association_distance_m, times
-//     coarse_association_factor in round 0 (coarse to fine).
-//  2. build: the Ceres problem of min_T sum_ij w_ij rho(|r_ij(T)|^2), one
-//     residual block per correspondence in association order, with the
-//     configured cost (its CostModel, cost_model.hpp), loss and residual
-//     weights w_ij (config.hpp).
-//  3. solve: a few Levenberg-Marquardt iterations (DENSE_QR, one thread:
-//     deterministic; stopping when the cost changes by less than
-//     solver_function_tolerance). Stop when a fine round (one with D
-//     unscaled) moved T by less than round_tolerance_m and
-//     round_tolerance_rad: the associations are a fixed point.
+//  1. associate (association.hpp): every source surface point i, moved by
+//     T (mean R mu_i + t, normal R n_i), is matched in EVERY keyframe of the
+//     window to the nearest target j with |R mu_i + t - q_j| <= D and
+//     R n_i . n_j >= cos(normal gate), through the keyframe's SpatialHash;
+//     D = association_distance_m, times coarse_association_factor in round
+//     0 (coarse to fine).
+//  2. build: the Ceres problem of min_T sum_ij w_ij rho(|r_ij(T)|^2) as ONE
+//     residual block over all correspondences in association order, with
+//     the configured cost (its CostModel, cost_model.hpp, which applies the
+//     loss and residual weights w_ij per correspondence exactly as Ceres
+//     applies a LossFunction per block: the same problem, bit for bit, as
+//     one block per correspondence, at a fraction of the bookkeeping).
+//  3. solve: a few Levenberg-Marquardt iterations (DENSE_QR on the
+//     rows x 3 Jacobian, one thread: deterministic; stopping when the cost
+//     changes by less than solver_function_tolerance). Stop when a fine
+//     round (one with D unscaled) moved T by less than round_tolerance_m
+//     and round_tolerance_rad: the associations are a fixed point.
 //  4. evaluate (after the last round): the inliers of the final association.
 // The result has converged when the rounds settled as in 3, or when Ceres
 // reported CONVERGENCE in the last round. Otherwise, or with fewer than
 // min_correspondences in any round, a Ceres failure, or a non-finite pose,
 // `converged` is false, `status` says why, and `pose` is the initial guess.
-// Only build knows how residuals are grouped into blocks, so a faster
-// registration (one block per keyframe or over all correspondences, a
-// problem reused across rounds) replaces that step alone.
 //
 // Diagnostics: rounds and total Ceres iterations, correspondences of the
 // final association, inliers among them (final residual norm <=
@@ -33,9 +33,12 @@
 // sum w rho, in the units of the cost).
 //
 // Contract: no exceptions for any input (failures are statuses). Allocation:
-// the association and the cost/loss pools are reused; each round builds a
-// ceres::Problem, whose internal bookkeeping allocates. Threads: a
-// Registration is not thread-safe.
+// the association, the residual block's buffers and the ceres::Problem
+// (one parameter block, one residual block) live as long as the
+// Registration and stop growing once warm; what remains per round is
+// ceres::Solve's own (its program copy, evaluator and linear solver: a
+// count independent of the number of correspondences, tests/odometry/
+// registration_alloc_test.cpp). Threads: a Registration is not thread-safe.
 #pragma once
 
 #include <cstddef>
@@ -45,6 +48,7 @@
 #include <vector>
 
 #include "bfar/io/pose2.hpp"
+#include "bfar/odometry/association.hpp"
 #include "bfar/odometry/config.hpp"
 #include "bfar/odometry/keyframes.hpp"
 #include "bfar/odometry/surface_points.hpp"
@@ -75,19 +79,6 @@ struct RegistrationResult {
   double final_cost = 0.0;
 };
 
-/// One association: source point, keyframe (0 = oldest) and target point.
-struct Correspondence {
-  std::uint32_t source = 0;
-  std::uint32_t keyframe = 0;
-  std::uint32_t target = 0;
-  double weight = 1.0;
-};
-
-/// The residual weight w_ij of a source point (already moved into the world
-/// frame) and a target, for `weighting` (see config.hpp).
-double residual_weight(ResidualWeighting weighting, const SurfacePoint& source_world,
-                       const SurfacePoint& target) noexcept;
-
 class Registration {
  public:
   Registration();
@@ -104,11 +95,9 @@ class Registration {
 
  private:
   struct Workspace;
-  // The steps of one round (see the file comment).
-  void associate(std::span<const SurfacePoint> source, const KeyframeWindow& window,
-                 const io::Pose2& pose, double gate, const RegistrationSettings& settings);
+  // The steps of one round after associate() (see the file comment).
   void build(std::span<const SurfacePoint> source, const KeyframeWindow& window,
-             const RegistrationSettings& settings, double* x);
+             const RegistrationSettings& settings);
   /// How solve() ended a round: Ceres failed (FAILURE, or a non-finite
   /// pose or cost; result.status says which), reported CONVERGENCE, or
   /// stopped otherwise (iteration limit).

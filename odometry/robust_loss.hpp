@@ -1,6 +1,7 @@
 // WeightedLoss: a robust loss times a residual weight, w * rho(s), as one
-// ceres::LossFunction whose kind, scale and weight can be changed (so a
-// registration keeps a pool of them instead of allocating one per residual).
+// ceres::LossFunction whose kind, scale and weight can be changed; and
+// weighted_rho(), its arithmetic, which the registration applies per
+// correspondence inside its one residual block (cost_model.hpp).
 //
 // With s = |r|^2 and a = scale (Huber/Cauchy, a about 0.1, as CFEAR uses):
 //   none    rho = s
@@ -12,14 +13,60 @@
 // ceres::ScaledLoss.
 //
 // Contract: scale > 0 and weight >= 0 are the caller's to ensure (the
-// config is validated). No allocation. Evaluate() is const and thread-safe.
+// config is validated). No allocation. Evaluate() is const and thread-safe;
+// weighted_rho() is pure.
 #pragma once
 
 #include <ceres/loss_function.h>
 
+#include <cmath>
+
 #include "bfar/odometry/config.hpp"
 
 namespace bfar::odometry {
+
+/// (w rho(s), w rho'(s), w rho''(s)) of `kind` with scale a = `scale`: the
+/// one definition WeightedLoss and the registration's block over all
+/// correspondences (cost_model.hpp) both evaluate. Inline: it runs once per
+/// correspondence and evaluation.
+inline void weighted_rho(LossKind kind, double scale, double weight, double s,
+                         double rho[3]) noexcept {
+  switch (kind) {
+    case LossKind::none:
+    default:
+      rho[0] = s;
+      rho[1] = 1.0;
+      rho[2] = 0.0;
+      break;
+    case LossKind::huber: {
+      const double b = scale * scale;
+      if (s > b) {
+        const double r = std::sqrt(s);
+        rho[0] = 2.0 * scale * r - b;
+        rho[1] = scale / r;
+        rho[2] = -rho[1] / (2.0 * s);
+      } else {
+        rho[0] = s;
+        rho[1] = 1.0;
+        rho[2] = 0.0;
+      }
+      break;
+    }
+    case LossKind::cauchy: {
+      const double b = scale * scale;
+      const double c = 1.0 / b;
+      const double sum = 1.0 + s * c;
+      const double inv = 1.0 / sum;
+      rho[0] = b * std::log(sum);
+      rho[1] = inv;
+      rho[2] = -c * inv * inv;
+      break;
+    }
+  }
+  rho[0] *= weight;
+  rho[1] *= weight;
+  rho[2] *= weight;
+}
 
 class WeightedLoss final : public ceres::LossFunction {
  public:
@@ -30,7 +77,9 @@ class WeightedLoss final : public ceres::LossFunction {
     scale_ = scale;
     weight_ = weight;
   }
-  void Evaluate(double s, double rho[3]) const override;
+  void Evaluate(double s, double rho[3]) const override {
+    weighted_rho(kind_, scale_, weight_, s, rho);
+  }
 
  private:
   LossKind kind_ = LossKind::none;

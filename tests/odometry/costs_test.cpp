@@ -19,6 +19,7 @@
 #include "bfar/odometry/registration.hpp"
 #include "bfar/odometry/robust_loss.hpp"
 #include "bfar/odometry/surface_points.hpp"
+#include "registration_scene.hpp"
 #include "surface_test_support.hpp"
 
 namespace bfar::odometry {
@@ -151,27 +152,14 @@ TEST(Costs, ResidualWeightsFollowTheirDefinition) {
               0.25 + std::cos(0.5) + 0.6 / 0.9, 1e-15);
 }
 
-// Targets: the corner world seen from three keyframe poses near the origin
-// (independent samples and noise each); source: the same world seen from
-// `truth`. Registering one-to-many from the identity must find `truth`.
-// (Three keyframes because P2P between surface-point means carries the
-// quantization of each keyframe's sampling grid, ~0.3 deg with one.)
+// The scene of registration_scene.hpp: registering one-to-many from the
+// identity must find `truth`.
 void expect_recovers_offset(CostKind cost, LossKind loss, double tol_m, double tol_deg) {
   const io::Pose2 truth{0.5, -0.3, 3.0 * kDeg};
-  const auto world = test::corner_world();
-  SurfaceSettings surface;
-  surface.grid_resolution_m = 3.0;
-  SurfaceExtractor extractor;
-  std::vector<SurfacePoint> target, source;
-  KeyframeWindow window(3, 3.0);
-  for (int k = 0; k < 3; ++k) {
-    const io::Pose2 at{-1.0 + k, 0.3 * k, 0.01 * k};
-    extractor.extract(test::sample_world(world, at, 15.0, 0.03, 11 + 7 * k), surface, target);
-    ASSERT_GT(target.size(), 40u);
-    window.add(k, k, at, target);
-  }
-  extractor.extract(test::sample_world(world, truth, 15.0, 0.03, 12), surface, source);
-  ASSERT_GT(source.size(), 40u);
+  test::RegistrationScene scene;
+  ASSERT_NO_FATAL_FAILURE(test::make_registration_scene(truth, scene));
+  const std::vector<SurfacePoint>& source = scene.source;
+  const KeyframeWindow& window = scene.window;
 
   RegistrationSettings settings;
   settings.cost = cost;

@@ -1,0 +1,142 @@
+// What registration allocates once warm, counted by replacing the global
+// operator new in this binary (its own, so no other suite is affected):
+//  - association (odometry/association.hpp) through the keyframes'
+//    SpatialHash, and the build of the one residual block (CostModel):
+//    nothing, for any pose and any number of correspondences up to the
+//    largest seen;
+//  - a whole align(): only what ceres::Solve allocates for itself (its
+//    program, evaluator and linear solver, per round and iteration), the
+//    same count whatever the number of correspondences. One residual block
+//    per correspondence allocated about one block per correspondence.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <span>
+#include <vector>
+
+#include "bfar/odometry/association.hpp"
+#include "bfar/odometry/cost_model.hpp"
+#include "bfar/odometry/registration.hpp"
+#include "registration_scene.hpp"
+
+namespace {
+
+std::atomic<long long> g_allocations{0};
+
+void* counted(std::size_t size, std::size_t alignment) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  void* p = nullptr;
+  if (alignment <= alignof(std::max_align_t)) {
+    p = std::malloc(size == 0 ? 1 : size);
+  } else if (::posix_memalign(&p, alignment, size == 0 ? 1 : size) != 0) {
+    p = nullptr;
+  }
+  if (p == nullptr) throw std::bad_alloc();
+  return p;
+}
+
+long long allocations() { return g_allocations.load(std::memory_order_relaxed); }
+
+}  // namespace
+
+// Every replaceable form (the nothrow and array forms forward here too).
+void* operator new(std::size_t n) { return counted(n, 0); }
+void* operator new[](std::size_t n) { return counted(n, 0); }
+void* operator new(std::size_t n, std::align_val_t a) {
+  return counted(n, static_cast<std::size_t>(a));
+}
+void* operator new[](std::size_t n, std::align_val_t a) {
+  return counted(n, static_cast<std::size_t>(a));
+}
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  try {
+    return counted(n, 0);
+  } catch (const std::bad_alloc&) {
+    return nullptr;
+  }
+}
+void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return operator new(n, t); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+namespace bfar::odometry {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+const io::Pose2 kTruth{0.5, -0.3, 3.0 * kDeg};
+
+TEST(RegistrationAllocation, AssociationAndBuildAllocateNothingOnceWarm) {
+  test::RegistrationScene scene;
+  ASSERT_NO_FATAL_FAILURE(test::make_registration_scene(kTruth, scene));
+  const RegistrationSettings settings;
+  std::vector<Correspondence> matches;
+  const std::unique_ptr<CostModel> model = make_cost_model(CostKind::p2p);
+  const auto round = [&](const io::Pose2& pose, double gate) {
+    associate(scene.source, scene.window, pose, gate, settings, matches);
+    model->clear(settings.loss, settings.loss_scale);
+    for (const Correspondence& m : matches) {
+      model->add(scene.source[m.source], scene.window[m.keyframe].points[m.target], m.weight);
+    }
+  };
+  // Warm: the coarse gate finds the most correspondences.
+  round(io::Pose2{}, 6.0);
+  const std::size_t most = matches.size();
+  ASSERT_GT(most, 200u);
+  const long long before = allocations();
+  std::size_t fewest = most;
+  for (int k = 0; k < 50; ++k) {
+    const io::Pose2 pose{0.02 * k - 0.5, 0.01 * k, (0.1 * k - 2.0) * kDeg};
+    round(pose, k % 2 == 0 ? 6.0 : 3.0);
+    fewest = std::min(fewest, matches.size());
+  }
+  EXPECT_EQ(allocations() - before, 0);
+  EXPECT_LT(fewest, most);  // the rounds did differ in size
+  EXPECT_EQ(model->size(), matches.size());
+}
+
+// Allocations of one warm align() of `source` (settings fixed so that both
+// sizes run one round of all max_iterations iterations).
+long long align_allocations(Registration& registration, std::span<const SurfacePoint> source,
+                            const KeyframeWindow& window, int& iterations) {
+  RegistrationSettings settings;
+  settings.max_rounds = 1;
+  settings.coarse_association_factor = 1.0;
+  settings.max_iterations = 3;
+  settings.solver_function_tolerance = 1e-15;  // never CONVERGENCE: all 3 iterations
+  const io::Pose2 guess{-0.4, 0.3, 1.0 * kDeg};
+  registration.align(source, window, guess, settings);  // warm
+  const long long before = allocations();
+  const RegistrationResult r = registration.align(source, window, guess, settings);
+  iterations = r.iterations;
+  return allocations() - before;
+}
+
+TEST(RegistrationAllocation, AlignAllocatesTheSameForAnyNumberOfCorrespondences) {
+  test::RegistrationScene scene;
+  ASSERT_NO_FATAL_FAILURE(test::make_registration_scene(kTruth, scene));
+  Registration registration;
+  int iterations_all = 0, iterations_quarter = 0;
+  // The quarter first: the buffers then grow for the whole source, and the
+  // quarter runs on them again afterwards.
+  align_allocations(registration, std::span(scene.source).first(scene.source.size() / 4),
+                    scene.window, iterations_quarter);
+  const long long all = align_allocations(registration, scene.source, scene.window, iterations_all);
+  const long long quarter =
+      align_allocations(registration, std::span(scene.source).first(scene.source.size() / 4),
+                        scene.window, iterations_quarter);
+  ASSERT_EQ(iterations_all, iterations_quarter);  // the same Ceres work
+  EXPECT_EQ(all, quarter);
+  EXPECT_LT(all, 400);  // Ceres' own: 98 with Ceres 2.1 (one Solve, 3 iterations)
+  RecordProperty("allocations_per_align", static_cast<int>(all));
+}
+
+}  // namespace
+}  // namespace bfar::odometry
