@@ -189,18 +189,23 @@ bool has_timestamps(TrajectoryFormat format) noexcept { return format != Traject
 
 TrajectoryFormat detect_trajectory_format(const std::filesystem::path& path) {
   const std::vector<std::uint8_t> bytes = io::read_file_bytes(path);
-  const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  return detect_trajectory_format_of(
+      std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), path.string());
+}
+
+TrajectoryFormat detect_trajectory_format_of(std::string_view text, std::string_view name) {
+  const std::string path(name);
   std::optional<std::size_t> count, line_of_count;
   for_each_pose_line(text, [&](std::size_t line, const std::vector<std::string_view>& tokens) {
     count = tokens.size();
     line_of_count = line;
     return false;
   });
-  if (!count) throw IoError(path.string(), "no poses");
+  if (!count) throw IoError(path, "no poses");
   for (const TrajectoryFormat f :
        {TrajectoryFormat::kitti, TrajectoryFormat::tum, TrajectoryFormat::boreas})
     if (expected_numbers(f) == *count) return f;
-  throw IoError(path.string(), at_line(*line_of_count) + std::to_string(*count) +
+  throw IoError(path, at_line(*line_of_count) + std::to_string(*count) +
                                    " numbers match no trajectory format (kitti 12, tum 8, "
                                    "boreas 13)");
 }

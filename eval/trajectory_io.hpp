@@ -53,6 +53,9 @@ bool has_timestamps(TrajectoryFormat format) noexcept;
 /// line, or the count matches no format.
 TrajectoryFormat detect_trajectory_format(const std::filesystem::path& path);
 
+/// detect_trajectory_format on a file's content; errors name `name`.
+TrajectoryFormat detect_trajectory_format_of(std::string_view text, std::string_view name);
+
 /// Reads `path` in `format`; the result satisfies validate(). Throws IoError.
 Trajectory read_trajectory(const std::filesystem::path& path, TrajectoryFormat format);
 

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <span>
 #include <system_error>
 
 #include "bfar/io/atomic_file.hpp"
@@ -38,8 +39,7 @@ std::optional<std::int64_t> numeric_stem(const fs::path& path) {
   return value;
 }
 
-AnyScanFormat from_content_magic(const fs::path& path) {
-  const std::vector<std::uint8_t> head = read_file_bytes(path, kPngSignature.size());
+AnyScanFormat from_content_magic(std::span<const std::uint8_t> head, const fs::path& path) {
   if (head.empty()) throw IoError(path.string(), "file is empty");
   if (head.size() >= kNpyMagic.size() && std::memcmp(head.data(), kNpyMagic.data(), kNpyMagic.size()) == 0)
     return AnyScanFormat::npy;
@@ -78,21 +78,21 @@ AnyScanFormat from_size(const PngSize& size) {
   return AnyScanFormat::oxford;
 }
 
-DatasetScan read_boreas(const fs::path& path, const std::optional<double>& resolution,
-                        std::string& preset_name) {
-  const PngSize size = read_png_size(path);
+DatasetScan read_boreas(std::span<const std::uint8_t> bytes, const fs::path& path,
+                        const std::optional<double>& resolution, std::string& preset_name) {
+  const PngSize size = png_size_of(bytes, path.string());
   const std::size_t bins = size.width > kOxfordMetadataColumns ? size.width - kOxfordMetadataColumns : 0;
   std::optional<std::int64_t> unix_time;
   if (const auto stamp = numeric_stem(path)) unix_time = *stamp / 1000000;
   DatasetPreset preset = boreas_preset_for(unix_time.value_or(0), bins);
   if (resolution) preset.resolution_m = *resolution;
-  DatasetScan scan = read_dataset_png(path, preset, 0);
+  DatasetScan scan = decode_dataset_png(bytes, path.string(), preset, 0);
   if (!unix_time && !scan.scan.timestamps_us.empty()) {
     // Dated by the first azimuth instead; re-decode only if the layout differs.
     DatasetPreset dated = boreas_preset_for(scan.scan.timestamps_us.front() / 1000000, bins);
     if (resolution) dated.resolution_m = *resolution;
     if (dated.flag_byte != preset.flag_byte) {
-      scan = read_dataset_png(path, dated, 0);
+      scan = decode_dataset_png(bytes, path.string(), dated, 0);
     } else {
       scan.scan.resolution_m = dated.resolution_m;
       scan.scan.range_offset_m = dated.range_offset_m;
@@ -109,6 +109,11 @@ void check_bins(const fs::path& path, const AnyScan& scan, const std::optional<s
   if (bins != *expected)
     throw IoError(path.string(),
                   "has " + std::to_string(bins) + " bins, expected " + std::to_string(*expected));
+}
+
+void check_resolution(const AnyScanOptions& options) {
+  if (options.resolution_m && (!(*options.resolution_m > 0.0) || !std::isfinite(*options.resolution_m)))
+    throw ConfigError("resolution_m", number_text(*options.resolution_m), "must be positive and finite");
 }
 
 }  // namespace
@@ -140,23 +145,28 @@ AnyScanFormat parse_any_scan_format(std::string_view text) {
 }
 
 AnyScanFile read_any_scan(const fs::path& path, const AnyScanOptions& options) {
-  if (options.resolution_m && (!(*options.resolution_m > 0.0) || !std::isfinite(*options.resolution_m)))
-    throw ConfigError("resolution_m", number_text(*options.resolution_m), "must be positive and finite");
+  check_resolution(options);
+  return decode_any_scan(read_file_bytes(path), path, options);
+}
+
+AnyScanFile decode_any_scan(std::span<const std::uint8_t> bytes, const fs::path& path,
+                            const AnyScanOptions& options) {
+  check_resolution(options);
   AnyScanFormat format = options.format;
   if (format == AnyScanFormat::automatic) {
-    format = from_content_magic(path);
+    format = from_content_magic(bytes, path);
     if (format == AnyScanFormat::automatic)
       format = from_folder(path).value_or(AnyScanFormat::automatic);
-    if (format == AnyScanFormat::automatic) format = from_size(read_png_size(path));
+    if (format == AnyScanFormat::automatic) format = from_size(png_size_of(bytes, path.string()));
   }
 
   AnyScanFile out;
   out.format = format;
   if (format == AnyScanFormat::npy) {
-    out.scan = read_npy_scan(path, options.resolution_m.value_or(kNpyDefaultResolution));
+    out.scan = decode_npy_scan(bytes, path.string(), options.resolution_m.value_or(kNpyDefaultResolution));
     out.preset = "npy";
   } else if (format == AnyScanFormat::boreas) {
-    out.scan = std::move(read_boreas(path, options.resolution_m, out.preset).scan);
+    out.scan = std::move(read_boreas(bytes, path, options.resolution_m, out.preset).scan);
   } else {
     DatasetPreset preset = format == AnyScanFormat::oxford   ? oxford_preset()
                            : format == AnyScanFormat::mulran ? mulran_preset()
@@ -165,7 +175,7 @@ AnyScanFile read_any_scan(const fs::path& path, const AnyScanOptions& options) {
     std::int64_t stamp_us = 0;
     if (format == AnyScanFormat::mulran)
       if (const auto ns = numeric_stem(path)) stamp_us = stamp_to_us(*ns, StampUnit::nanoseconds);
-    out.scan = std::move(read_dataset_png(path, preset, stamp_us).scan);
+    out.scan = std::move(decode_dataset_png(bytes, path.string(), preset, stamp_us).scan);
     out.preset = preset.name;
   }
   check_bins(path, out.scan, options.expected_bins);

@@ -24,6 +24,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -51,5 +52,11 @@ struct AnyScanFile {
 };
 
 AnyScanFile read_any_scan(const std::filesystem::path& path, const AnyScanOptions& options = {});
+
+/// read_any_scan on the bytes of the file at `path` (the fuzz targets call
+/// it): `path` still names the file in errors and gives the folder and the
+/// file-name stamp of the automatic choice, but it is not read.
+AnyScanFile decode_any_scan(std::span<const std::uint8_t> bytes, const std::filesystem::path& path,
+                            const AnyScanOptions& options = {});
 
 }  // namespace bfar::io

@@ -124,4 +124,9 @@ std::vector<std::uint8_t> read_file_bytes(const fs::path& path, std::size_t max_
   return bytes;
 }
 
+std::string read_file_text(const fs::path& path) {
+  const std::vector<std::uint8_t> bytes = read_file_bytes(path);
+  return std::string(bytes.begin(), bytes.end());
+}
+
 }  // namespace bfar::io

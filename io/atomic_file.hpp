@@ -22,6 +22,7 @@
 #include <initializer_list>
 #include <limits>
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -56,5 +57,9 @@ void write_text_atomically(const std::filesystem::path& target, std::string_view
 std::vector<std::uint8_t> read_file_bytes(
     const std::filesystem::path& path,
     std::size_t max_bytes = std::numeric_limits<std::size_t>::max());
+
+/// The whole of `path` as text (index files, CSVs): read_file_bytes' bytes
+/// and errors.
+std::string read_file_text(const std::filesystem::path& path);
 
 }  // namespace bfar::io

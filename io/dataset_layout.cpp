@@ -63,8 +63,7 @@ std::vector<std::string_view> split_whitespace(std::string_view line) {
 
 // Calls f(line_number, line) for every line of a text file read at once.
 template <class F>
-void for_each_line(const std::vector<std::uint8_t>& bytes, F&& f) {
-  const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+void for_each_line(std::string_view text, F&& f) {
   std::size_t line_no = 0, pos = 0;
   while (pos < text.size()) {
     std::size_t end = text.find('\n', pos);
@@ -116,11 +115,7 @@ std::vector<FileKey> list_numbered_pngs(const fs::path& dir, std::size_t& ignore
 
 // --- index files ---------------------------------------------------------------
 
-struct IndexEntry {
-  std::int64_t key = 0;       ///< matches FileKey::key
-  std::int64_t stamp_us = 0;  ///< the scan stamp it gives
-  std::size_t line = 0;
-};
+using IndexEntry = ScanIndexEntry;
 
 [[noreturn]] void bad_line(const fs::path& file, std::size_t line_no, std::string_view line,
                            const char* expected) {
@@ -129,10 +124,10 @@ struct IndexEntry {
 }
 
 // radar.timestamps: "<stamp> <flag>" (the flag is optional and not used).
-std::vector<IndexEntry> read_stamp_index(const fs::path& file, StampUnit unit,
-                                         const char* expected) {
+std::vector<IndexEntry> read_stamp_index(std::string_view text, const fs::path& file,
+                                         StampUnit unit, const char* expected) {
   std::vector<IndexEntry> entries;
-  for_each_line(read_file_bytes(file), [&](std::size_t line_no, std::string_view line) {
+  for_each_line(text, [&](std::size_t line_no, std::string_view line) {
     std::string_view content = line;
     if (const auto comma = content.find(','); comma != std::string_view::npos)
       content = content.substr(0, comma);  // MulRan stamp files may be CSV
@@ -147,10 +142,10 @@ std::vector<IndexEntry> read_stamp_index(const fs::path& file, StampUnit unit,
 }
 
 // Navtech_Polar.txt: "Frame: 000001 Time: 1574859771.744660".
-std::vector<IndexEntry> read_radiate_index(const fs::path& file) {
+std::vector<IndexEntry> read_radiate_index(std::string_view text, const fs::path& file) {
   std::vector<IndexEntry> entries;
   constexpr const char* kExpected = "'Frame: <n> Time: <seconds>'";
-  for_each_line(read_file_bytes(file), [&](std::size_t line_no, std::string_view line) {
+  for_each_line(text, [&](std::size_t line_no, std::string_view line) {
     const auto tokens = split_whitespace(line);
     if (tokens.empty()) return;
     if (tokens.size() != 4 || tokens[0] != "Frame:" || tokens[2] != "Time:" ||
@@ -370,6 +365,17 @@ DatasetLayout detect_layout(const fs::path& input, std::optional<DatasetFormat> 
   return layout;
 }
 
+std::vector<ScanIndexEntry> parse_stamp_index(std::string_view text, const fs::path& file,
+                                              DatasetFormat format, StampUnit unit) {
+  return read_stamp_index(text, file, unit,
+                          format == DatasetFormat::mulran ? "'<timestamp in ns>'"
+                                                          : "'<timestamp> <flag>'");
+}
+
+std::vector<ScanIndexEntry> parse_radiate_index(std::string_view text, const fs::path& file) {
+  return read_radiate_index(text, file);
+}
+
 ScanListing list_scans(const DatasetLayout& layout, StampUnit unit) {
   std::size_t ignored = 0;
   const std::vector<FileKey> files = list_numbered_pngs(layout.scan_dir, ignored);
@@ -377,10 +383,10 @@ ScanListing list_scans(const DatasetLayout& layout, StampUnit unit) {
   switch (layout.format) {
     case DatasetFormat::oxford:
     case DatasetFormat::mulran: {
-      const char* expected = layout.format == DatasetFormat::oxford ? "'<timestamp> <flag>'"
-                                                                    : "'<timestamp in ns>'";
       if (is_file(layout.index_file)) {
-        listing = reconcile(layout.index_file, read_stamp_index(layout.index_file, unit, expected),
+        listing = reconcile(layout.index_file,
+                            parse_stamp_index(read_file_text(layout.index_file), layout.index_file,
+                                              layout.format, unit),
                             files, layout.scan_dir,
                             [](std::int64_t key) { return std::to_string(key) + ".png"; });
       } else {
@@ -399,7 +405,8 @@ ScanListing list_scans(const DatasetLayout& layout, StampUnit unit) {
         throw IoError(layout.index_file.string(),
                       "file does not exist: RADIATE frame times are needed (the "
                       "Navtech_Polar/<n>.png names are frame numbers, not times)");
-      listing = reconcile(layout.index_file, read_radiate_index(layout.index_file), files,
+      listing = reconcile(layout.index_file,
+                          read_radiate_index(read_file_text(layout.index_file), layout.index_file), files,
                           layout.scan_dir, [&](std::int64_t key) {
                             std::string n = std::to_string(key);
                             return std::string(n.size() < 6 ? 6 - n.size() : 0, '0') + n + ".png";

@@ -35,10 +35,12 @@
 // Thread-safe; reads the folder listing and the index file only.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "bfar/io/dataset_preset.hpp"
@@ -68,6 +70,27 @@ struct ScanListing {
   std::vector<ScanEntry> scans;       ///< strictly increasing stamp_us
   std::vector<std::string> problems;  ///< index/folder disagreements (see above)
 };
+
+/// One line of a scan index file.
+struct ScanIndexEntry {
+  std::int64_t key = 0;       ///< the scan file's number (Oxford, MulRan: its stamp; RADIATE: frame)
+  std::int64_t stamp_us = 0;  ///< the scan stamp it gives
+  std::size_t line = 0;       ///< 1-based line in the index file
+};
+
+/// The entries of a radar.timestamps file's content ("<stamp> [<flag>]" per
+/// line; MulRan's may be CSV), in file order. `format` (oxford or mulran)
+/// picks the wording of errors, `unit` the stamps' unit. Throws IoError
+/// naming `file` with the line of the first malformed line. What list_scans
+/// does after reading the file; the fuzz targets call it.
+std::vector<ScanIndexEntry> parse_stamp_index(std::string_view text,
+                                              const std::filesystem::path& file,
+                                              DatasetFormat format, StampUnit unit);
+
+/// The entries of a RADIATE Navtech_Polar.txt file's content ("Frame: <n>
+/// Time: <seconds>" per line). Throws IoError as above.
+std::vector<ScanIndexEntry> parse_radiate_index(std::string_view text,
+                                                const std::filesystem::path& file);
 
 /// Lists the scans of `layout` (preset stamp unit: `unit`).
 ScanListing list_scans(const DatasetLayout& layout, StampUnit unit);

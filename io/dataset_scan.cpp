@@ -6,6 +6,7 @@
 #include <numbers>
 #include <string>
 
+#include "bfar/io/atomic_file.hpp"
 #include "bfar/io/oxford_png.hpp"
 #include "bfar/io/png_gray.hpp"
 #include "bfar/core/error.hpp"
@@ -48,10 +49,11 @@ std::uint64_t load_le(const std::uint8_t* bytes, std::size_t count) {
 
 // Navtech rows whose byte 10 is not a valid flag (Boreas-RT): decoded here
 // because read_oxford_png keeps only "== 255" of that byte.
-DatasetScan decode_chirp_rows(const fs::path& path, const DatasetPreset& preset) {
-  const GrayImage image = read_gray_png(path);
+DatasetScan decode_chirp_rows(std::span<const std::uint8_t> bytes, const std::string& name,
+                              const DatasetPreset& preset) {
+  const GrayImage image = decode_gray_png(bytes, name);
   if (image.width <= kOxfordMetadataColumns)
-    throw IoError(path.string(), "is " + std::to_string(image.width) +
+    throw IoError(name, "is " + std::to_string(image.width) +
                                      " pixels wide: too narrow for the " +
                                      std::to_string(kOxfordMetadataColumns) + " metadata columns");
   DatasetScan out;
@@ -74,12 +76,13 @@ DatasetScan decode_chirp_rows(const fs::path& path, const DatasetPreset& preset)
   return out;
 }
 
-DatasetScan decode_navtech_rows(const fs::path& path, const DatasetPreset& preset) {
-  if (preset.flag_byte == FlagByte::chirp) return decode_chirp_rows(path, preset);
+DatasetScan decode_navtech_rows(std::span<const std::uint8_t> bytes, const std::string& name,
+                                const DatasetPreset& preset) {
+  if (preset.flag_byte == FlagByte::chirp) return decode_chirp_rows(bytes, name, preset);
   OxfordReadOptions options;
   options.resolution_m = preset.resolution_m;
   options.range_offset_m = preset.range_offset_m;
-  DatasetScan out{read_oxford_png(path, options), {}};
+  DatasetScan out{decode_oxford_png(bytes, name, options), {}};
   if (preset.encoder_counts != kOxfordEncoderCounts)
     for (double& angle : out.scan.angles_rad)
       angle = angle * kOxfordEncoderCounts / preset.encoder_counts;
@@ -98,9 +101,9 @@ void transpose(const std::uint8_t* src, std::size_t rows, std::size_t cols, std:
     }
 }
 
-DatasetScan decode_range_rows(const fs::path& path, const DatasetPreset& preset,
-                              std::int64_t stamp_us) {
-  GrayImage image = read_gray_png(path);
+DatasetScan decode_range_rows(std::span<const std::uint8_t> bytes, const std::string& name,
+                              const DatasetPreset& preset, std::int64_t stamp_us) {
+  GrayImage image = decode_gray_png(bytes, name);
   DatasetScan out;
   ScanU8& scan = out.scan;
   if (image.width == preset.azimuths) {
@@ -113,7 +116,7 @@ DatasetScan decode_range_rows(const fs::path& path, const DatasetPreset& preset,
     scan.bins = image.width;
     scan.data = std::move(image.pixels);
   } else {
-    throw IoError(path.string(), "is " + std::to_string(image.width) + " x " +
+    throw IoError(name, "is " + std::to_string(image.width) + " x " +
                                      std::to_string(image.height) + " pixels: expected " +
                                      std::to_string(preset.azimuths) +
                                      " azimuth columns (range rows x azimuths)");
@@ -141,9 +144,15 @@ DatasetScan decode_range_rows(const fs::path& path, const DatasetPreset& preset,
 DatasetScan read_dataset_png(const fs::path& path, const DatasetPreset& preset,
                              std::int64_t stamp_us) {
   check_preset(preset);
+  return decode_dataset_png(read_file_bytes(path), path.string(), preset, stamp_us);
+}
+
+DatasetScan decode_dataset_png(std::span<const std::uint8_t> bytes, const std::string& name,
+                               const DatasetPreset& preset, std::int64_t stamp_us) {
+  check_preset(preset);
   DatasetScan out = preset.layout == RowLayout::navtech_rows
-                        ? decode_navtech_rows(path, preset)
-                        : decode_range_rows(path, preset, stamp_us);
+                        ? decode_navtech_rows(bytes, name, preset)
+                        : decode_range_rows(bytes, name, preset, stamp_us);
   out.scan.resolution_m = preset.resolution_m;
   out.scan.range_offset_m = preset.range_offset_m;
   apply_sweep(out.scan, preset.sweep);

@@ -29,6 +29,8 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <span>
+#include <string>
 #include <vector>
 
 #include "bfar/io/dataset_preset.hpp"
@@ -45,5 +47,10 @@ struct DatasetScan {
 /// from its file name or index file (used by the range-row layouts).
 DatasetScan read_dataset_png(const std::filesystem::path& path, const DatasetPreset& preset,
                              std::int64_t stamp_us);
+
+/// Decodes the bytes of such a file (what read_dataset_png does after reading
+/// it; the fuzz targets call it), with the same errors naming `name`.
+DatasetScan decode_dataset_png(std::span<const std::uint8_t> bytes, const std::string& name,
+                               const DatasetPreset& preset, std::int64_t stamp_us);
 
 }  // namespace bfar::io

@@ -49,11 +49,11 @@ bool parse(std::string_view text, T& value) noexcept {
 // Reads a CSV once and hands each non-empty line's fields to `f`.
 class CsvReader {
  public:
-  explicit CsvReader(const fs::path& path) : path_(path), bytes_(read_file_bytes(path)) {}
+  CsvReader(std::string_view text, const fs::path& path) : path_(path), text_(text) {}
 
   template <class F>
   void for_each(F&& f) {
-    const std::string_view text(reinterpret_cast<const char*>(bytes_.data()), bytes_.size());
+    const std::string_view text = text_;
     std::size_t pos = 0, line_no = 0;
     std::vector<std::string_view> fields;
     while (pos < text.size()) {
@@ -76,7 +76,7 @@ class CsvReader {
 
  private:
   fs::path path_;
-  std::vector<std::uint8_t> bytes_;
+  std::string_view text_;
 };
 
 std::optional<std::size_t> index_of(std::span<const std::int64_t> stamps, std::int64_t stamp) {
@@ -173,13 +173,23 @@ void report_scans_without_pose(const std::vector<std::optional<Rigid3>>& poses,
                        std::to_string(stamps[first]) + " us)");
 }
 
+void check_tolerance(std::int64_t tolerance_us) {
+  if (tolerance_us < 0)
+    throw ConfigError("gt_tolerance_us", std::to_string(tolerance_us), "must not be negative");
+}
+
 }  // namespace
 
 GroundTruth read_oxford_odometry(const fs::path& path, std::span<const std::int64_t> stamps) {
+  return parse_oxford_odometry(read_file_text(path), path, stamps);
+}
+
+GroundTruth parse_oxford_odometry(std::string_view text, const fs::path& path,
+                                  std::span<const std::int64_t> stamps) {
   constexpr const char* kExpected =
       "source_timestamp,destination_timestamp,x,y,z,roll,pitch,yaw,source_radar_timestamp,"
       "destination_radar_timestamp";
-  CsvReader csv(path);
+  CsvReader csv(text, path);
   GroundTruth gt;
   const std::size_t n = stamps.size();
   gt.relative.assign(n, std::nullopt);
@@ -250,10 +260,15 @@ GroundTruth read_oxford_odometry(const fs::path& path, std::span<const std::int6
 }
 
 GroundTruth read_boreas_poses(const fs::path& path, std::span<const std::int64_t> stamps) {
+  return parse_boreas_poses(read_file_text(path), path, stamps);
+}
+
+GroundTruth parse_boreas_poses(std::string_view text, const fs::path& path,
+                               std::span<const std::int64_t> stamps) {
   constexpr const char* kExpected =
       "GPSTime,easting,northing,altitude,vel_east,vel_north,vel_up,roll,pitch,heading,angvel_z,"
       "angvel_y,angvel_x";
-  CsvReader csv(path);
+  CsvReader csv(text, path);
   GroundTruth gt;
   std::vector<std::optional<Rigid3>> poses(stamps.size());
   std::vector<std::size_t> col;  // t, x, y, z, roll, pitch, heading
@@ -321,13 +336,19 @@ GroundTruth read_boreas_poses(const fs::path& path, std::span<const std::int64_t
 
 GroundTruth read_mulran_poses(const fs::path& path, std::span<const std::int64_t> stamps,
                               const Pose2& sensor_in_vehicle, std::int64_t tolerance_us) {
-  if (tolerance_us < 0)
-    throw ConfigError("gt_tolerance_us", std::to_string(tolerance_us), "must not be negative");
+  check_tolerance(tolerance_us);
+  return parse_mulran_poses(read_file_text(path), path, stamps, sensor_in_vehicle, tolerance_us);
+}
+
+GroundTruth parse_mulran_poses(std::string_view text, const fs::path& path,
+                               std::span<const std::int64_t> stamps, const Pose2& sensor_in_vehicle,
+                               std::int64_t tolerance_us) {
+  check_tolerance(tolerance_us);
   struct Row {
     std::int64_t t_us;
     Rigid3 pose;
   };
-  CsvReader csv(path);
+  CsvReader csv(text, path);
   GroundTruth gt;
   std::vector<Row> rows;
   std::size_t out_of_order = 0, out_of_order_line = 0;

@@ -54,6 +54,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "bfar/io/pose2.hpp"
@@ -81,5 +82,15 @@ GroundTruth read_boreas_poses(const std::filesystem::path& csv,
 GroundTruth read_mulran_poses(const std::filesystem::path& csv,
                               std::span<const std::int64_t> stamps_us,
                               const Pose2& sensor_in_vehicle, std::int64_t tolerance_us);
+
+/// The readers above on a file's content (what they do after reading it; the
+/// fuzz targets call them); `csv` names the file in errors and problems.
+GroundTruth parse_oxford_odometry(std::string_view text, const std::filesystem::path& csv,
+                                  std::span<const std::int64_t> stamps_us);
+GroundTruth parse_boreas_poses(std::string_view text, const std::filesystem::path& csv,
+                               std::span<const std::int64_t> stamps_us);
+GroundTruth parse_mulran_poses(std::string_view text, const std::filesystem::path& csv,
+                               std::span<const std::int64_t> stamps_us,
+                               const Pose2& sensor_in_vehicle, std::int64_t tolerance_us);
 
 }  // namespace bfar::io

@@ -391,14 +391,29 @@ Scan<T> scan_from_rows(std::vector<T> data, std::size_t rows, std::size_t cols,
   return scan;
 }
 
+void check_resolution(double resolution_m) {
+  if (!(resolution_m > 0.0) || !std::isfinite(resolution_m))
+    throw ConfigError("resolution_m", number_text(resolution_m), "must be positive and finite");
+}
+
 }  // namespace
 
 NpyArray read_npy(const fs::path& path) { return parse_npy(path, read_file_bytes(path)); }
 
+NpyArray decode_npy(std::span<const std::uint8_t> bytes, const std::string& name) {
+  return parse_npy(name, bytes);
+}
+
 AnyScan read_npy_scan(const fs::path& path, double resolution_m) {
-  if (!(resolution_m > 0.0) || !std::isfinite(resolution_m))
-    throw ConfigError("resolution_m", number_text(resolution_m), "must be positive and finite");
-  NpyArray array = read_npy(path);
+  check_resolution(resolution_m);
+  return decode_npy_scan(read_file_bytes(path), path.string(), resolution_m);
+}
+
+AnyScan decode_npy_scan(std::span<const std::uint8_t> bytes, const std::string& name,
+                        double resolution_m) {
+  check_resolution(resolution_m);
+  const fs::path path(name);
+  NpyArray array = parse_npy(path, bytes);
   if (array.rows == 0 || array.cols == 0)
     fail(path, "has shape " + shape_text({array.rows, array.cols}) +
                    ": a scan needs at least one azimuth (row) and one bin (column)");

@@ -16,6 +16,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <span>
+#include <string>
 #include <vector>
 
 #include "bfar/io/scan_file.hpp"
@@ -39,12 +41,20 @@ struct NpyArray {
 /// ('<f4')", "has shape (6,) (1-D): expected a 2-D array").
 NpyArray read_npy(const std::filesystem::path& path);
 
+/// Parses the bytes of a .npy file (what read_npy does after reading it; the
+/// fuzz targets call it), with the same errors naming `name`.
+NpyArray decode_npy(std::span<const std::uint8_t> bytes, const std::string& name);
+
 /// Reads a .npy file as a scan: rows are azimuths at evenly_spaced_angle(i,
 /// rows), timestamps 0, all azimuths valid, bins of `resolution_m`. Besides
 /// read_npy's errors, throws IoError for an empty array (no rows or no
 /// columns) and for a NaN or infinite float32 value (naming its row and
 /// column), and ConfigError for a resolution that is not positive and finite.
 AnyScan read_npy_scan(const std::filesystem::path& path, double resolution_m);
+
+/// read_npy_scan on the bytes of a file; errors name `name`.
+AnyScan decode_npy_scan(std::span<const std::uint8_t> bytes, const std::string& name,
+                        double resolution_m);
 
 /// Writes a rows x cols row-major array as .npy version 1.0 with numpy's own
 /// header (keys sorted, room to grow the first axis, padded with spaces so

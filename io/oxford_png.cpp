@@ -2,6 +2,7 @@
 
 #include <png.h>
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -38,8 +39,8 @@ constexpr std::uint32_t kGammaTolerance = kSrgbGamma / 50;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr std::uint8_t kValidFlag = 255;
 
-[[noreturn]] void fail(const fs::path& path, std::string problem) {
-  throw IoError(path.string(), std::move(problem));
+[[noreturn]] void fail(const std::string& name, std::string problem) {
+  throw IoError(name, std::move(problem));
 }
 
 void check_options(const OxfordReadOptions& options) {
@@ -96,9 +97,10 @@ std::string describe_format(png_uint_32 format, int bit_depth) {
 // no-op once libpng has released it (after finish_read or an error).
 class PngReader {
  public:
-  explicit PngReader(const fs::path& path) : path_(path) {
+  PngReader(std::span<const std::uint8_t> bytes, const std::string& path) : path_(path) {
     image_.version = PNG_IMAGE_VERSION;
-    if (png_image_begin_read_from_file(&image_, path.c_str()) == 0) fail_decoding();
+    if (png_image_begin_read_from_memory(&image_, bytes.data(), bytes.size()) == 0)
+      fail_decoding();
   }
   ~PngReader() { png_image_free(&image_); }
   PngReader(const PngReader&) = delete;
@@ -121,10 +123,10 @@ class PngReader {
   }
 
   png_image image_{};
-  const fs::path& path_;
+  const std::string& path_;
 };
 
-void check_pixel_format(const fs::path& path, const png_image& image, const PngHeadFacts& facts) {
+void check_pixel_format(const std::string& path, const png_image& image, const PngHeadFacts& facts) {
   const bool gray8 =
       image.format == PNG_FORMAT_GRAY && (facts.bit_depth == 0 || facts.bit_depth == 8);
   if (!gray8)
@@ -137,7 +139,7 @@ void check_pixel_format(const fs::path& path, const png_image& image, const PngH
                    "gamma-corrects other gammas and the radar bytes must stay unchanged");
 }
 
-void check_size(const fs::path& path, const png_image& image, const OxfordReadOptions& options) {
+void check_size(const std::string& path, const png_image& image, const OxfordReadOptions& options) {
   const std::size_t width = image.width, height = image.height;
   if (width <= kOxfordMetadataColumns)
     fail(path, "is " + std::to_string(width) + " pixels wide: too narrow for the " +
@@ -247,15 +249,21 @@ std::vector<std::uint8_t> encode_rows(const ScanU8& scan) {
 
 ScanU8 read_oxford_png(const fs::path& path, const OxfordReadOptions& options) {
   check_options(options);
+  return decode_oxford_png(read_file_bytes(path), path.string(), options);
+}
+
+ScanU8 decode_oxford_png(std::span<const std::uint8_t> bytes, const std::string& path,
+                         const OxfordReadOptions& options) {
+  check_options(options);
   // Check the signature ourselves: libpng's message for a non-PNG file is
   // cryptic, and an empty file deserves its own.
-  const std::vector<std::uint8_t> head = read_file_bytes(path, kPngHeadBytes);
-  if (head.empty()) fail(path, "file is empty");
-  if (head.size() < kPngSignature.size() ||
-      std::memcmp(head.data(), kPngSignature.data(), kPngSignature.size()) != 0)
+  if (bytes.empty()) fail(path, "file is empty");
+  if (bytes.size() < kPngSignature.size() ||
+      std::memcmp(bytes.data(), kPngSignature.data(), kPngSignature.size()) != 0)
     fail(path, "not a PNG file (no PNG signature)");
+  const std::span<const std::uint8_t> head = bytes.first(std::min(bytes.size(), kPngHeadBytes));
 
-  PngReader reader(path);
+  PngReader reader(bytes, path);
   const png_image& image = reader.image();
   check_pixel_format(path, image, inspect_head(head));
   check_size(path, image, options);

@@ -22,6 +22,8 @@
 #include <cstddef>
 #include <filesystem>
 #include <optional>
+#include <span>
+#include <string>
 
 #include "bfar/core/scan.hpp"
 
@@ -47,6 +49,11 @@ struct OxfordReadOptions {
 /// bins, expected 3768", ...); ConfigError for a resolution that is not
 /// positive and finite or a non-finite range offset.
 ScanU8 read_oxford_png(const std::filesystem::path& path, const OxfordReadOptions& options = {});
+
+/// Decodes the bytes of such a file (what read_oxford_png does after reading
+/// it; the fuzz targets call it), with the same errors naming `name`.
+ScanU8 decode_oxford_png(std::span<const std::uint8_t> bytes, const std::string& name,
+                         const OxfordReadOptions& options = {});
 
 /// Writes `scan` in the layout above: encoder = llround(angle / 2 pi * 5600)
 /// mod 5600 (angles in any turn), flag 255 for valid azimuths and 0 otherwise.

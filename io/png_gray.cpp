@@ -2,6 +2,7 @@
 
 #include <png.h>
 
+#include <algorithm>
 #include <array>
 #include <cstring>
 #include <optional>
@@ -31,8 +32,8 @@ constexpr std::uint32_t kSrgbGamma = 45455;
 constexpr std::uint32_t kGammaTolerance = kSrgbGamma / 50;
 constexpr int kColourGray = 0;
 
-[[noreturn]] void fail(const fs::path& path, const std::string& problem) {
-  throw IoError(path.string(), problem);
+[[noreturn]] void fail(const std::string& name, const std::string& problem) {
+  throw IoError(name, problem);
 }
 
 std::uint32_t be32(const std::uint8_t* p) {
@@ -40,15 +41,14 @@ std::uint32_t be32(const std::uint8_t* p) {
          std::uint32_t{p[3]};
 }
 
-std::vector<std::uint8_t> read_head(const fs::path& path, std::size_t bytes) {
-  std::vector<std::uint8_t> head = read_file_bytes(path, bytes);
+// The signature and IHDR checks of both readers, on the file's first bytes.
+void check_head(std::span<const std::uint8_t> head, const std::string& path) {
   if (head.empty()) fail(path, "file is empty");
   if (head.size() < kSignature.size() ||
       std::memcmp(head.data(), kSignature.data(), kSignature.size()) != 0)
     fail(path, "not a PNG file (no PNG signature)");
   if (head.size() < kIhdrEnd || std::memcmp(head.data() + 12, "IHDR", 4) != 0)
     fail(path, "cannot decode PNG (truncated or corrupt): no IHDR chunk");
-  return head;
 }
 
 const char* colour_name(int colour_type) {
@@ -86,9 +86,10 @@ std::optional<std::uint32_t> find_gamma(std::span<const std::uint8_t> head) {
 // libpng has released it itself.
 class Decoder {
  public:
-  explicit Decoder(const fs::path& path) : path_(path) {
+  Decoder(std::span<const std::uint8_t> bytes, const std::string& path) : path_(path) {
     image_.version = PNG_IMAGE_VERSION;
-    if (png_image_begin_read_from_file(&image_, path.c_str()) == 0) fail_decoding();
+    if (png_image_begin_read_from_memory(&image_, bytes.data(), bytes.size()) == 0)
+      fail_decoding();
   }
   ~Decoder() { png_image_free(&image_); }
   Decoder(const Decoder&) = delete;
@@ -106,18 +107,27 @@ class Decoder {
     fail(path_, std::string("cannot decode PNG (truncated or corrupt): ") + image_.message);
   }
   png_image image_{};
-  const fs::path& path_;
+  const std::string& path_;
 };
 
 }  // namespace
 
 PngSize read_png_size(const fs::path& path) {
-  const std::vector<std::uint8_t> head = read_head(path, kIhdrEnd);
+  return png_size_of(read_file_bytes(path, kIhdrEnd), path.string());
+}
+
+PngSize png_size_of(std::span<const std::uint8_t> head, const std::string& name) {
+  check_head(head, name);
   return {be32(head.data() + 16), be32(head.data() + 20)};
 }
 
 GrayImage read_gray_png(const fs::path& path) {
-  const std::vector<std::uint8_t> head = read_head(path, kHeadBytes);
+  return decode_gray_png(read_file_bytes(path), path.string());
+}
+
+GrayImage decode_gray_png(std::span<const std::uint8_t> bytes, const std::string& path) {
+  check_head(bytes, path);
+  const std::span<const std::uint8_t> head = bytes.first(std::min(bytes.size(), kHeadBytes));
   const int bit_depth = head[24];
   const int colour_type = head[25];
   if (colour_type != kColourGray || bit_depth != 8)
@@ -129,7 +139,7 @@ GrayImage read_gray_png(const fs::path& path) {
                    ": only PNGs without gAMA or with sRGB's 0.45455 are read, as libpng "
                    "gamma-corrects other gammas and the radar bytes must stay unchanged");
 
-  Decoder decoder(path);
+  Decoder decoder(bytes, path);
   GrayImage out;
   out.width = decoder.image().width;
   out.height = decoder.image().height;

@@ -20,6 +20,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <span>
+#include <string>
 #include <vector>
 
 namespace bfar::io {
@@ -38,10 +40,18 @@ struct PngSize {
 /// Decodes an 8-bit grayscale PNG.
 GrayImage read_gray_png(const std::filesystem::path& path);
 
+/// Decodes the bytes of an 8-bit grayscale PNG file (what read_gray_png does
+/// after reading the file; the fuzz targets call it); errors name `name`.
+GrayImage decode_gray_png(std::span<const std::uint8_t> bytes, const std::string& name);
+
 /// Width and height from the IHDR chunk (reads the first 24 bytes only).
 /// Throws IoError naming `path` for a missing, empty or non-PNG file or a
 /// header too short to hold IHDR.
 PngSize read_png_size(const std::filesystem::path& path);
+
+/// read_png_size on a file's first bytes (at least 26 for a valid header);
+/// errors name `name`.
+PngSize png_size_of(std::span<const std::uint8_t> head, const std::string& name);
 
 /// Writes `image` as an 8-bit grayscale PNG, atomically.
 void write_gray_png(const std::filesystem::path& path, const GrayImage& image);

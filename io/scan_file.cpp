@@ -3,6 +3,7 @@
 #include <array>
 #include <cstdint>
 #include <cstring>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -20,23 +21,22 @@ constexpr std::array<std::uint8_t, 8> kPngSignature = {0x89, 'P', 'N', 'G', '\r'
 constexpr std::array<std::uint8_t, 6> kNpyMagic = {0x93, 'N', 'U', 'M', 'P', 'Y'};
 
 template <std::size_t N>
-bool starts_with(const std::vector<std::uint8_t>& bytes, const std::array<std::uint8_t, N>& magic) {
+bool starts_with(std::span<const std::uint8_t> bytes, const std::array<std::uint8_t, N>& magic) {
   return bytes.size() >= N && std::memcmp(bytes.data(), magic.data(), N) == 0;
 }
 
 // The content decides, never the extension: datasets and users rename files.
-ScanFormat detect_format(const fs::path& path) {
-  const std::vector<std::uint8_t> head = read_file_bytes(path, kPngSignature.size());
-  if (head.empty()) throw IoError(path.string(), "file is empty");
+ScanFormat detect_format(std::span<const std::uint8_t> head, const std::string& name) {
+  if (head.empty()) throw IoError(name, "file is empty");
   if (starts_with(head, kPngSignature)) return ScanFormat::oxford;
   if (starts_with(head, kNpyMagic)) return ScanFormat::npy;
-  throw IoError(path.string(), "unknown scan format (expected an Oxford radar PNG or a .npy file)");
+  throw IoError(name, "unknown scan format (expected an Oxford radar PNG or a .npy file)");
 }
 
-void check_bins(const fs::path& path, const AnyScan& scan, std::size_t expected) {
+void check_bins(const std::string& name, const AnyScan& scan, std::size_t expected) {
   const std::size_t bins = std::visit([](const auto& s) { return s.bins; }, scan);
   if (bins != expected)
-    throw IoError(path.string(),
+    throw IoError(name,
                   "has " + std::to_string(bins) + " bins, expected " + std::to_string(expected));
 }
 
@@ -62,16 +62,21 @@ const char* to_string(ScanFormat format) noexcept {
 }
 
 AnyScan read_scan(const fs::path& path, const ScanReadOptions& options) {
+  return decode_scan(read_file_bytes(path), path.string(), options);
+}
+
+AnyScan decode_scan(std::span<const std::uint8_t> bytes, const std::string& name,
+                    const ScanReadOptions& options) {
   const ScanFormat format =
-      options.format == ScanFormat::automatic ? detect_format(path) : options.format;
+      options.format == ScanFormat::automatic ? detect_format(bytes, name) : options.format;
   if (format == ScanFormat::oxford) {
     OxfordReadOptions oxford;
     oxford.expected_bins = options.expected_bins;
     oxford.resolution_m = options.resolution_m;
-    return read_oxford_png(path, oxford);
+    return decode_oxford_png(bytes, name, oxford);
   }
-  AnyScan scan = read_npy_scan(path, options.resolution_m);
-  if (options.expected_bins) check_bins(path, scan, *options.expected_bins);
+  AnyScan scan = decode_npy_scan(bytes, name, options.resolution_m);
+  if (options.expected_bins) check_bins(name, scan, *options.expected_bins);
   return scan;
 }
 

@@ -10,6 +10,8 @@
 #include <cstddef>
 #include <filesystem>
 #include <optional>
+#include <span>
+#include <string>
 #include <string_view>
 #include <variant>
 
@@ -47,5 +49,10 @@ struct ScanReadOptions {
 /// the details; a bin count other than expected_bins reads "has N bins,
 /// expected M"), ConfigError for a resolution that is not positive and finite.
 AnyScan read_scan(const std::filesystem::path& path, const ScanReadOptions& options = {});
+
+/// read_scan on the bytes of a file (the fuzz targets call it); errors name
+/// `name`.
+AnyScan decode_scan(std::span<const std::uint8_t> bytes, const std::string& name,
+                    const ScanReadOptions& options = {});
 
 }  // namespace bfar::io
