@@ -18,6 +18,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 include(GNUInstallDirs)
 include(cmake/bfar_helpers.cmake)
+include(cmake/bfar_sanitizers.cmake)
 
 # Headers live beside their sources and are included as "bfar/<folder>/x.hpp":
 # the build tree gets include/bfar/<folder> links to the source folders.
@@ -60,9 +61,14 @@ endif()
 if(BFAR_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
-if(BFAR_BUILD_TESTS)
+if(BFAR_BUILD_TESTS OR BFAR_BUILD_FUZZ)
   enable_testing()
+endif()
+if(BFAR_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(BFAR_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # find_package(bfar) after install.
