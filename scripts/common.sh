@@ -10,11 +10,14 @@ BFAR_BUILD=${BFAR_BUILD:-$BFAR_ROOT/build}
 # PoCL as the CPU device that tests and CI run the OpenCL backend on), Eigen
 # and Ceres (odometry), OpenMPI (cluster grid search) and matplotlib (the
 # plots `bfar odometry`, `bfar grid` and `bfar experiments` write); python3-dev
-# and python3-venv for the Python package (scripts/test builds and tests it).
+# and python3-venv for the Python package (scripts/test builds and tests it);
+# clang and its sanitizer and libFuzzer runtimes for scripts/test's sanitizer
+# lane and fuzz runs (bfar_sanitizer_lane below).
 BFAR_PACKAGES=(g++ cmake make libpng-dev libcli11-dev nlohmann-json3-dev libtbb-dev libgtest-dev
                libbenchmark-dev pocl-opencl-icd ocl-icd-opencl-dev opencl-headers
                opencl-clhpp-headers clinfo libeigen3-dev libceres-dev libopenmpi-dev openmpi-bin
-               python3 python3-matplotlib python3-numpy python3-dev python3-venv)
+               python3 python3-matplotlib python3-numpy python3-dev python3-venv
+               clang libclang-rt-14-dev)
 
 bfar_install_packages() {
   local missing=() pkg
@@ -69,4 +72,55 @@ bfar_python_install() {
     "$BFAR_VENV/bin/pip" install --quiet --disable-pip-version-check --no-build-isolation \
     --no-deps --config-settings=build-dir="$BFAR_BUILD" --config-settings=cmake.define.BFAR_BUILD_TESTS=ON \
     --config-settings=cmake.define.BFAR_BUILD_APPS=ON --config-settings=cmake.define.BFAR_BUILD_BENCH=ON "$BFAR_ROOT"
+}
+
+# The sanitizer lane (docs/architecture.md, "Sanitizers and fuzzing"): a
+# second build folder, clang with ASan + UBSan (reports fatal) and libFuzzer
+# coverage on every target, -O1, so the same objects serve the C++ suites and
+# the fuzz targets. Built only as far as the tests need: no benchmark suites
+# (bfar_benchmarks: timings, no assertions), no Python extension (an
+# uninstrumented python3 cannot load an ASan-built module without
+# LD_PRELOADing the runtime, and the interpreter's own allocations would
+# drown LeakSanitizer; pytest runs in the Release lane). ccache is used when
+# installed.
+BFAR_SAN_BUILD=${BFAR_SAN_BUILD:-$BFAR_ROOT/build-san}
+
+bfar_sanitizer_build() {
+  local werror=OFF launcher=()
+  [ "${CI:-}" = "true" ] && werror=ON
+  command -v ccache >/dev/null &&
+    launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+  cmake -S "$BFAR_ROOT" -B "$BFAR_SAN_BUILD" -DCMAKE_CXX_COMPILER=clang++ \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" \
+    -DBFAR_WERROR=$werror -DBFAR_BUILD_TESTS=ON -DBFAR_BUILD_FUZZ=ON -DBFAR_BUILD_BENCH=OFF \
+    -DBFAR_BUILD_PYTHON=OFF -DBFAR_FUZZ_SECONDS="${BFAR_FUZZ_SECONDS:-15}" "${launcher[@]}" "$@" \
+    >/dev/null
+  cmake --build "$BFAR_SAN_BUILD" --parallel "$(nproc)"
+}
+
+# What the sanitizer runtimes do in the lane: any report ends the process
+# with a failure (the code is built with -fno-sanitize-recover=all); leaks
+# are checked, OpenMPI's own (and only those) suppressed by tests/lsan.supp.
+bfar_sanitizer_env() {
+  export ASAN_OPTIONS=detect_leaks=1:check_initialization_order=1
+  export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+  export LSAN_OPTIONS=suppressions=$BFAR_ROOT/tests/lsan.supp:print_suppressions=0
+}
+
+# The lane's ctest: the whole C++ suite and a short run of every fuzz target,
+# minus what cannot run sanitized: the consumer_* tests configure and build
+# separate projects against the installed static libraries with plain flags,
+# which cannot link objects compiled with ASan (they test packaging, which
+# the Release lane covers).
+BFAR_SAN_EXCLUDE='^consumer_'
+
+bfar_sanitizer_lane() {
+  bfar_sanitizer_build
+  bfar_sanitizer_env
+  (
+    cd "$BFAR_SAN_BUILD"
+    export BFAR_REQUIRE_OPENCL=1
+    ctest --output-on-failure --parallel "$(nproc)" -E "$BFAR_SAN_EXCLUDE" \
+      --output-junit "$BFAR_SAN_BUILD/ctest-junit.xml" "$@"
+  )
 }
