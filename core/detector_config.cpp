@@ -110,7 +110,9 @@ void validate(const DetectorConfig& c) {
   if (c.estimator == EstimatorKind::tm) {
     require(c.trim_lo >= 0, "trim_lo", std::to_string(c.trim_lo), "must be >= 0");
     require(c.trim_hi >= 0, "trim_hi", std::to_string(c.trim_hi), "must be >= 0");
-    require(c.trim_lo + c.trim_hi < n, "trim_hi", std::to_string(c.trim_hi),
+    // Not trim_lo + trim_hi < n: that sum overflows int for --trim 2147483647 1
+    // (UBSan, fuzz/fuzz_detector_options.cpp).
+    require(c.trim_hi < n - c.trim_lo, "trim_hi", std::to_string(c.trim_hi),
             "trim_lo + trim_hi must leave at least one of the 2*train = " + std::to_string(n) +
                 " cells");
   }

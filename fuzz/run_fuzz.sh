@@ -54,4 +54,7 @@ case $name in
 esac
 for dict in "${dicts[@]}"; do cat "$here/dict/$dict.dict"; done >"$work/target.dict"
 args+=(-dict="$work/target.dict")
-exec "$binary" "${args[@]}" "$work/corpus" "$seeds/$name" "$work/real"
+# fuzz/regressions/<name>: the inputs of past findings, run first every time.
+corpora=("$work/corpus" "$seeds/$name" "$work/real")
+[ -d "$here/regressions/$name" ] && corpora+=("$here/regressions/$name")
+exec "$binary" "${args[@]}" "${corpora[@]}"

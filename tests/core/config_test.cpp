@@ -91,6 +91,14 @@ TEST(DetectorConfig, RejectsEstimatorParameters) {
   expect_invalid(c, "trim_hi", "20");
   c.trim_hi = 19;
   EXPECT_NO_THROW(validate(c));
+  // A sum that overflows int must not pass as "leaves a cell" (found by
+  // fuzz/fuzz_detector_options.cpp: --trim 2147483647 1).
+  c.trim_lo = std::numeric_limits<int>::max();
+  c.trim_hi = 1;
+  expect_invalid(c, "trim_hi", "1");
+  c.trim_lo = 1;
+  c.trim_hi = std::numeric_limits<int>::max();
+  expect_invalid(c, "trim_hi", std::to_string(std::numeric_limits<int>::max()));
 }
 
 TEST(DetectorConfig, RejectsRangeGateAndKStrongest) {
