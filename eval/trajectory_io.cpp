@@ -1,5 +1,6 @@
 #include "bfar/eval/trajectory_io.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -237,15 +238,26 @@ Trajectory parse_trajectory(std::string_view text, TrajectoryFormat format, std:
 
     io::Pose2 pose;
     if (format == TrajectoryFormat::tum) {
-      const Quaternion q{values[3], values[4], values[5], values[6]};
+      // Scaled by its largest component first: any finite non-zero norm is
+      // accepted, and components near 1e308 would overflow the norm and the
+      // yaw's products to inf and NaN (found by fuzz/fuzz_trajectory.cpp).
+      const double big = std::max({std::abs(values[3]), std::abs(values[4]), std::abs(values[5]),
+                                   std::abs(values[6])});
+      const Quaternion q = big > 0.0 ? Quaternion{values[3] / big, values[4] / big,
+                                                  values[5] / big, values[6] / big}
+                                     : Quaternion{0.0, 0.0, 0.0, 0.0};
       const double n2 = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
-      if (!(n2 > 1e-12)) throw IoError(who, at_line(line) + "the quaternion is zero");
+      if (!(big * std::sqrt(n2) > 1e-6)) throw IoError(who, at_line(line) + "the quaternion is zero");
       pose = {values[0], values[1], quaternion_yaw(q)};
     } else {
       const Matrix3x4 m = checked_matrix(values, line, who);
       // Boreas stores T_{radar_i<-world}: invert in 3-D, then project.
       pose = project_to_se2(format == TrajectoryFormat::boreas ? invert_rigid(m) : m);
     }
+    // Finite numbers can still give an infinite pose: inverting a Boreas
+    // pose whose translation is near 1e308 overflows.
+    if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw))
+      throw IoError(who, at_line(line) + "the pose is not finite once converted (values too large)");
     if (stamp) {
       if (!out.stamps_us.empty() && *stamp <= out.stamps_us.back())
         throw IoError(who, at_line(line) + "timestamp " + std::to_string(*stamp) +

@@ -107,6 +107,18 @@ bfar_sanitizer_env() {
   export LSAN_OPTIONS=suppressions=$BFAR_ROOT/tests/lsan.supp:print_suppressions=0
 }
 
+# For the MPI tests only: OpenMPI's allocations are attributed to its
+# libraries (so tests/lsan.supp matches them) only with the slow unwinder
+# (its libraries have no frame pointers; too slow for the whole suite) and
+# with its plugins kept loaded at MPI_Finalize (a dlclose'd plugin's frames
+# read "<unknown module>"). Checked: a sanitized MPI_Init/MPI_Finalize
+# program under `mpirun -np 2` reports leaks in libmpi.so without the file
+# and none with it.
+bfar_sanitizer_mpi_env() {
+  export ASAN_OPTIONS=$ASAN_OPTIONS:fast_unwind_on_malloc=0
+  export OMPI_MCA_mca_base_component_disable_dlclose=1
+}
+
 # The lane's ctest: the whole C++ suite and a short run of every fuzz target,
 # minus what cannot run sanitized: the consumer_* tests configure and build
 # separate projects against the installed static libraries with plain flags,
@@ -120,7 +132,12 @@ bfar_sanitizer_lane() {
   (
     cd "$BFAR_SAN_BUILD"
     export BFAR_REQUIRE_OPENCL=1
-    ctest --output-on-failure --parallel "$(nproc)" -E "$BFAR_SAN_EXCLUDE" \
-      --output-junit "$BFAR_SAN_BUILD/ctest-junit.xml" "$@"
+    local status=0
+    ctest --output-on-failure --parallel "$(nproc)" -E "$BFAR_SAN_EXCLUDE|^GridMpi\." \
+      --output-junit "$BFAR_SAN_BUILD/ctest-junit.xml" "$@" || status=$?
+    bfar_sanitizer_mpi_env
+    ctest --output-on-failure -R '^GridMpi\.' --output-junit "$BFAR_SAN_BUILD/ctest-junit-mpi.xml" \
+      "$@" || status=$?
+    exit $status
   )
 }

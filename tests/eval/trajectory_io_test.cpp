@@ -108,6 +108,25 @@ TEST_F(TrajectoryFiles, TumQuaternionsAndExactSeconds) {
   EXPECT_NEAR(quaternion_yaw(q), yaw, 1e-12);
 }
 
+// Found by fuzz/fuzz_trajectory.cpp: finite numbers near the largest double
+// overflowed inside the conversion (a NaN or wrong yaw, an infinite position).
+TEST_F(TrajectoryFiles, HugeFiniteValuesGiveTheirPoseOrAClearError) {
+  // |q| overflows a double, but q is still yaw 90 deg.
+  const Trajectory t =
+      parse_trajectory("1 4 5 6 0 0 1e308 1e308\n", TrajectoryFormat::tum, "t.txt");
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_NEAR(t.poses[0].yaw, kPi / 2, 1e-15);
+  const Trajectory fuzz_input =
+      parse_trajectory("1 1 0 0 0 01e308 10 0\n", TrajectoryFormat::tum, "t.txt");
+  EXPECT_TRUE(std::isfinite(fuzz_input.poses[0].yaw));
+  // Boreas' inverse of a 45-degree pose 1.7e308 m out is beyond a double.
+  const fs::path path = file("far.txt");
+  write_raw(path, "1 0.7071067811865476 -0.7071067811865476 0 1.7e308 0.7071067811865476 "
+                  "0.7071067811865476 0 1.7e308 0 0 1 0\n");
+  expect_io_error([&] { read_trajectory(path, TrajectoryFormat::boreas); }, path,
+                  {"line 1", "not finite"});
+}
+
 TEST_F(TrajectoryFiles, ThreeDimensionalKittiPoseIsProjected) {
   // R = Rz(0.5) Ry(0.3): the x axis keeps the heading 0.5 in the x-y plane.
   const double a = 0.5, b = 0.3;
