@@ -3,7 +3,7 @@
 the detector suites ran on, the optional components (OpenCL device, MPI,
 Python, the sanitizer lane, fuzzing) and every test that skipped itself.
 
-  coverage_summary.py BACKENDS_JSON RELEASE_JUNIT [SAN_JUNIT]
+  coverage_summary.py BACKENDS_JSON RELEASE_JUNIT [SAN_JUNIT ...]
 with PYTEST_STATUS, SAN_STATUS (ok, failed, skipped: <why>) in the
 environment. BACKENDS_JSON is `bfar backends --json`; the JUnit files are
 ctest's --output-junit. Missing files are reported, never fatal."""
@@ -47,7 +47,7 @@ def count(cases, prefix):
 
 def main():
     backends_path, release_path = sys.argv[1], sys.argv[2]
-    san_path = sys.argv[3] if len(sys.argv) > 3 else None
+    san_paths = sys.argv[3:]
     print("\nCoverage of this run (scripts/test):")
     try:
         with open(backends_path) as f:
@@ -76,7 +76,11 @@ def main():
     line("MPI", f"covered: {passed}/{len(mpi)} tests passed" if mpi
          else "SKIPPED: no GridMpi test ran (MPI not found at configure, or filtered out)")
     line("Python (pytest)", os.environ.get("PYTEST_STATUS", "unknown"))
-    san = tests(san_path)
+    san = None
+    for path in san_paths:  # the lane's main run, then its MPI run
+        found = tests(path)
+        if found is not None:
+            san = (san or []) + found
     status = os.environ.get("SAN_STATUS", "unknown")
     if san is None:
         line("sanitizer lane", status)
