@@ -4,6 +4,7 @@
 # is also a ctest test: a short run from the seeds make_seeds writes
 # (BFAR_FUZZ_SECONDS each, label "fuzz").
 find_package(CLI11 REQUIRED)
+find_package(ZLIB REQUIRED)  # png_crc.hpp
 set(BFAR_FUZZ_SECONDS 15 CACHE STRING "Seconds of each fuzz target's ctest run")
 
 add_executable(make_seeds make_seeds.cpp)
@@ -29,11 +30,11 @@ function(bfar_fuzz name)
                                             TIMEOUT 300)
 endfunction()
 
-bfar_fuzz(oxford_png DEPS bfar::io)
-bfar_fuzz(png_gray DEPS bfar::io)
-bfar_fuzz(dataset_scan DEPS bfar::io)
-bfar_fuzz(scan_file DEPS bfar::io)
-bfar_fuzz(any_scan DEPS bfar::io)
+bfar_fuzz(oxford_png DEPS bfar::io ZLIB::ZLIB)
+bfar_fuzz(png_gray DEPS bfar::io ZLIB::ZLIB)
+bfar_fuzz(dataset_scan DEPS bfar::io ZLIB::ZLIB)
+bfar_fuzz(scan_file DEPS bfar::io ZLIB::ZLIB)
+bfar_fuzz(any_scan DEPS bfar::io ZLIB::ZLIB)
 bfar_fuzz(npy DEPS bfar::io)
 bfar_fuzz(ground_truth DEPS bfar::io)
 bfar_fuzz(scan_index DEPS bfar::io)

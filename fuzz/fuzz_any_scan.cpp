@@ -7,6 +7,7 @@
 #include <variant>
 
 #include "fuzz_support.hpp"
+#include "png_crc.hpp"
 
 namespace {
 
@@ -23,13 +24,14 @@ constexpr std::array<const char*, 6> kPaths = {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const bfar::fuzz::Selected input = bfar::fuzz::select(data, size);
+  const std::vector<std::uint8_t> content = bfar::fuzz::with_png_crcs(input.bytes);
   bfar::io::AnyScanOptions options;
   // Mostly automatic (the choice is what is fuzzed), sometimes forced.
   const unsigned format = (input.selector >> 3) % 12;
   if (format < 6) options.format = static_cast<bfar::io::AnyScanFormat>(format);
   bfar::fuzz::expect_only_documented_errors([&] {
     const bfar::io::AnyScanFile file =
-        bfar::io::decode_any_scan(input.bytes, kPaths[input.selector % kPaths.size()], options);
+        bfar::io::decode_any_scan(content, kPaths[input.selector % kPaths.size()], options);
     std::visit([](const auto& s) { bfar::fuzz::check_scan(s); }, file.scan);
     bfar::fuzz::require(file.format != bfar::io::AnyScanFormat::automatic,
                         "the format used is 'automatic'");

@@ -4,6 +4,7 @@
 #include "bfar/io/dataset_scan.hpp"
 
 #include "fuzz_support.hpp"
+#include "png_crc.hpp"
 
 namespace {
 
@@ -29,10 +30,11 @@ bfar::io::DatasetPreset preset_for(std::uint8_t selector) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const bfar::fuzz::Selected input = bfar::fuzz::select(data, size);
+  const std::vector<std::uint8_t> content = bfar::fuzz::with_png_crcs(input.bytes);
   const bfar::io::DatasetPreset preset = preset_for(input.selector);
   bfar::fuzz::expect_only_documented_errors([&] {
     const bfar::io::DatasetScan out =
-        bfar::io::decode_dataset_png(input.bytes, "fuzz.png", preset, 1547131046353776);
+        bfar::io::decode_dataset_png(content, "fuzz.png", preset, 1547131046353776);
     bfar::fuzz::check_scan(out.scan);
     bfar::fuzz::require(out.chirp.empty() || out.chirp.size() == out.scan.azimuths,
                         "chirp is neither empty nor one per azimuth");

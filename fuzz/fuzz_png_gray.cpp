@@ -3,9 +3,10 @@
 #include "bfar/io/png_gray.hpp"
 
 #include "fuzz_support.hpp"
+#include "png_crc.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::span<const std::uint8_t> bytes(data, size);
+  const std::vector<std::uint8_t> bytes = bfar::fuzz::with_png_crcs({data, size});
   bfar::fuzz::expect_only_documented_errors([&] {
     const bfar::io::PngSize header = bfar::io::png_size_of(bytes, "fuzz.png");
     const bfar::io::GrayImage image = bfar::io::decode_gray_png(bytes, "fuzz.png");

@@ -16,6 +16,7 @@
 
 #include "bfar/io/atomic_file.hpp"
 #include "bfar/io/png_encode.hpp"
+#include "bfar/io/png_limits.hpp"
 #include "bfar/core/error.hpp"
 
 namespace bfar::io {
@@ -268,6 +269,7 @@ ScanU8 decode_oxford_png(std::span<const std::uint8_t> bytes, const std::string&
   check_pixel_format(path, image, inspect_head(head));
   check_size(path, image, options);
   const std::size_t width = image.width, height = image.height;
+  check_fits_in_file(width, height, bytes.size(), path);
   return decode_rows(reader.read_gray8(), width, height, options);
 }
 

@@ -11,6 +11,7 @@
 
 #include "bfar/io/atomic_file.hpp"
 #include "bfar/io/png_encode.hpp"
+#include "bfar/io/png_limits.hpp"
 #include "bfar/core/error.hpp"
 
 namespace bfar::io {
@@ -147,6 +148,7 @@ GrayImage decode_gray_png(std::span<const std::uint8_t> bytes, const std::string
       static_cast<std::uint64_t>(out.width) * out.height > kMaxPixels)
     fail(path, "is " + std::to_string(out.width) + " x " + std::to_string(out.height) +
                    " pixels: not a plausible radar scan");
+  check_fits_in_file(out.width, out.height, bytes.size(), path);
   out.pixels.resize(out.width * out.height);
   decoder.finish(out.pixels.data());
   return out;
