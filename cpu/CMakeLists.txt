@@ -18,11 +18,13 @@ endif()
 # baseline and fail): there the two ISA files get the same targets as
 # file-wide flags. Still no leak into baseline code: they instantiate no
 # shared inline function (row_ops.hpp: plain pointers, nothing templated).
+# Their GCC-only pragmas (target, -Wmaybe-uninitialized) are not warnings
+# there, so -Werror (CI) holds.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang" AND BFAR_WITH_SIMD AND BFAR_X86)
   set_source_files_properties(avx2_rows.cpp PROPERTIES COMPILE_OPTIONS
                               "-mavx2;-mbmi2;-Wno-unknown-pragmas")
   set_source_files_properties(avx512_rows.cpp PROPERTIES COMPILE_OPTIONS
-                              "-mavx512f;-mavx512bw;-mavx2;-mbmi;-mbmi2;-mpopcnt;-Wno-unknown-pragmas")
+                              "-mavx512f;-mavx512bw;-mavx2;-mbmi;-mbmi2;-mpopcnt;-Wno-unknown-pragmas;-Wno-unknown-warning-option")
 endif()
 add_library(bfar_cpu_backends OBJECT ${bfar_cpu_sources})
 target_include_directories(bfar_cpu_backends PRIVATE ${BFAR_INCLUDE_ROOT})
