@@ -1,5 +1,6 @@
 #include "bfar/eval/trajectory_io.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -189,18 +190,23 @@ bool has_timestamps(TrajectoryFormat format) noexcept { return format != Traject
 
 TrajectoryFormat detect_trajectory_format(const std::filesystem::path& path) {
   const std::vector<std::uint8_t> bytes = io::read_file_bytes(path);
-  const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  return detect_trajectory_format_of(
+      std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), path.string());
+}
+
+TrajectoryFormat detect_trajectory_format_of(std::string_view text, std::string_view name) {
+  const std::string path(name);
   std::optional<std::size_t> count, line_of_count;
   for_each_pose_line(text, [&](std::size_t line, const std::vector<std::string_view>& tokens) {
     count = tokens.size();
     line_of_count = line;
     return false;
   });
-  if (!count) throw IoError(path.string(), "no poses");
+  if (!count) throw IoError(path, "no poses");
   for (const TrajectoryFormat f :
        {TrajectoryFormat::kitti, TrajectoryFormat::tum, TrajectoryFormat::boreas})
     if (expected_numbers(f) == *count) return f;
-  throw IoError(path.string(), at_line(*line_of_count) + std::to_string(*count) +
+  throw IoError(path, at_line(*line_of_count) + std::to_string(*count) +
                                    " numbers match no trajectory format (kitti 12, tum 8, "
                                    "boreas 13)");
 }
@@ -232,15 +238,26 @@ Trajectory parse_trajectory(std::string_view text, TrajectoryFormat format, std:
 
     io::Pose2 pose;
     if (format == TrajectoryFormat::tum) {
-      const Quaternion q{values[3], values[4], values[5], values[6]};
+      // Scaled by its largest component first: any finite non-zero norm is
+      // accepted, and components near 1e308 would overflow the norm and the
+      // yaw's products to inf and NaN (found by fuzz/fuzz_trajectory.cpp).
+      const double big = std::max({std::abs(values[3]), std::abs(values[4]), std::abs(values[5]),
+                                   std::abs(values[6])});
+      const Quaternion q = big > 0.0 ? Quaternion{values[3] / big, values[4] / big,
+                                                  values[5] / big, values[6] / big}
+                                     : Quaternion{0.0, 0.0, 0.0, 0.0};
       const double n2 = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
-      if (!(n2 > 1e-12)) throw IoError(who, at_line(line) + "the quaternion is zero");
+      if (!(big * std::sqrt(n2) > 1e-6)) throw IoError(who, at_line(line) + "the quaternion is zero");
       pose = {values[0], values[1], quaternion_yaw(q)};
     } else {
       const Matrix3x4 m = checked_matrix(values, line, who);
       // Boreas stores T_{radar_i<-world}: invert in 3-D, then project.
       pose = project_to_se2(format == TrajectoryFormat::boreas ? invert_rigid(m) : m);
     }
+    // Finite numbers can still give an infinite pose: inverting a Boreas
+    // pose whose translation is near 1e308 overflows.
+    if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw))
+      throw IoError(who, at_line(line) + "the pose is not finite once converted (values too large)");
     if (stamp) {
       if (!out.stamps_us.empty() && *stamp <= out.stamps_us.back())
         throw IoError(who, at_line(line) + "timestamp " + std::to_string(*stamp) +
