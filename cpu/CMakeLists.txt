@@ -22,7 +22,7 @@ endif()
 # there, so -Werror (CI) holds.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang" AND BFAR_WITH_SIMD AND BFAR_X86)
   set_source_files_properties(avx2_rows.cpp PROPERTIES COMPILE_OPTIONS
-                              "-mavx2;-mbmi2;-Wno-unknown-pragmas")
+                              "-mavx2;-mfma;-mbmi2;-Wno-unknown-pragmas")
   set_source_files_properties(avx512_rows.cpp PROPERTIES COMPILE_OPTIONS
                               "-mavx512f;-mavx512bw;-mavx2;-mbmi;-mbmi2;-mpopcnt;-Wno-unknown-pragmas;-Wno-unknown-warning-option")
 endif()
