@@ -492,17 +492,23 @@ TEST(BatchErrors, InconsistentViewNamesTheScanAndTheBatchStaysUsable) {
 
 // --- the counting allocator itself -----------------------------------------
 
+// The replaced functions are called directly: a compiler may elide the
+// allocation of a new-expression paired with its delete ([expr.new]; clang
+// does at -O1), never an explicit call. Both counters are read before any
+// EXPECT, whose failure message allocates.
 TEST(CountingAllocator, CountsEveryForm) {
   const long long news = g_news.load(), deletes = g_deletes.load();
-  delete new int(1);
-  delete[] new double[3];
-  struct alignas(64) Wide {
-    double x[8];
-  };
-  delete new Wide;
-  ::operator delete(::operator new(10, std::nothrow));
-  EXPECT_EQ(g_news.load() - news, 4);
-  EXPECT_EQ(g_deletes.load() - deletes, 4);
+  ::operator delete(::operator new(sizeof(int)));
+  ::operator delete[](::operator new[](3 * sizeof(double)));
+  constexpr std::align_val_t wide{64};
+  ::operator delete(::operator new(64, wide), wide);
+  ::operator delete[](::operator new[](128, wide), wide);
+  ::operator delete(::operator new(10, std::nothrow), std::nothrow);
+  ::operator delete(::operator new(16, wide, std::nothrow), wide, std::nothrow);
+  ::operator delete(::operator new(sizeof(long)), sizeof(long));
+  const long long new_count = g_news.load() - news, delete_count = g_deletes.load() - deletes;
+  EXPECT_EQ(new_count, 7);
+  EXPECT_EQ(delete_count, 7);
 }
 
 }  // namespace
