@@ -12,11 +12,24 @@ namespace {
 
 // 64-bit FNV-1a over 8-byte words, then a final avalanche (splitmix64's):
 // cheap next to detection and enough to tell two recorded sweeps apart.
+// FNV-1a-style mixing over four independent lanes of 8 bytes (one dependent
+// multiply chain per lane instead of one for the whole scan: this check runs
+// on every scan and must cost a fraction of detection), finalised with
+// splitmix64. Only compared with the previous scan's value in the same run.
 struct Hash64 {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  void add(std::uint64_t word) noexcept { h = (h ^ word) * 0x100000001b3ull; }
+  static constexpr std::uint64_t kPrime = 0x100000001b3ull;
+  std::uint64_t lane[4] = {0xcbf29ce484222325ull, 0x84222325cbf29ce4ull, 0x9e3779b97f4a7c15ull,
+                           0xbf58476d1ce4e5b9ull};
+  void add(std::uint64_t word) noexcept { lane[0] = (lane[0] ^ word) * kPrime; }
   void add_bytes(const unsigned char* p, std::size_t n) noexcept {
     std::size_t i = 0;
+    for (; i + 32 <= n; i += 32) {
+      for (int k = 0; k < 4; ++k) {
+        std::uint64_t w;
+        std::memcpy(&w, p + i + 8 * k, 8);
+        lane[k] = (lane[k] ^ w) * kPrime;
+      }
+    }
     for (; i + 8 <= n; i += 8) {
       std::uint64_t w;
       std::memcpy(&w, p + i, 8);
@@ -27,16 +40,14 @@ struct Hash64 {
     add(tail ^ (static_cast<std::uint64_t>(n - i) << 56));
   }
   std::uint64_t value() const noexcept {
-    std::uint64_t z = h + 0x9e3779b97f4a7c15ull;
+    std::uint64_t z = lane[0] ^ (lane[1] * 3) ^ (lane[2] * 5) ^ (lane[3] * 7);
+    z += 0x9e3779b97f4a7c15ull;
     z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
     z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
     return z ^ (z >> 31);
   }
 };
 
-// Too many steps against the sweep's direction, among the nonzero ones. Angles
-// advance one way, either (the preset's sweep direction), wrapping once;
-// stamps only forward.
 template <class Step>
 bool out_of_order(std::size_t n, bool either_way, Step step) noexcept {
   std::size_t up = 0, down = 0;
@@ -81,19 +92,22 @@ ScanFaults find_scan_faults(const ScanView<T>& scan, std::uint64_t& content_hash
   hash.add(scan.azimuths);
   hash.add(scan.bins);
   const std::size_t cells = scan.azimuths * scan.bins;
-  std::size_t full = 0;
-  bool constant = cells > 0;
+  std::size_t full = 0, same = 0;
   const T first = cells > 0 ? scan.row(0)[0] : T{};
   for (std::size_t a = 0; a < scan.azimuths; ++a) {
     const T* row = scan.row(a);
     hash.add_bytes(reinterpret_cast<const unsigned char*>(row), scan.bins * sizeof(T));
+    // Counts, not a branch or a bool chain, so that the loop vectorises.
+    std::uint32_t row_same = 0, row_full = 0;
     for (std::size_t b = 0; b < scan.bins; ++b) {
-      constant &= row[b] == first;
-      if constexpr (std::is_same_v<T, std::uint8_t>) full += row[b] == 255;
+      row_same += row[b] == first;
+      if constexpr (std::is_same_v<T, std::uint8_t>) row_full += row[b] == 255;
     }
+    same += row_same;
+    full += row_full;
   }
   content_hash = hash.value() | 1;  // never 0, which FrameFeatures keeps for "not hashed"
-  f.blank = constant;
+  f.blank = cells > 0 && same == cells;
   f.saturated = cells > 0 && static_cast<double>(full) >=
                                  kSaturatedFraction * static_cast<double>(cells);
   std::size_t invalid = 0;
