@@ -189,9 +189,7 @@ std::string_view format_name(TrajectoryFormat format) noexcept {
 bool has_timestamps(TrajectoryFormat format) noexcept { return format != TrajectoryFormat::kitti; }
 
 TrajectoryFormat detect_trajectory_format(const std::filesystem::path& path) {
-  const std::vector<std::uint8_t> bytes = io::read_file_bytes(path);
-  return detect_trajectory_format_of(
-      std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), path.string());
+  return detect_trajectory_format_of(io::read_file_text(path), path.string());
 }
 
 TrajectoryFormat detect_trajectory_format_of(std::string_view text, std::string_view name) {
@@ -275,10 +273,7 @@ Trajectory parse_trajectory(std::string_view text, TrajectoryFormat format, std:
 }
 
 Trajectory read_trajectory(const std::filesystem::path& path, TrajectoryFormat format) {
-  const std::vector<std::uint8_t> bytes = io::read_file_bytes(path);
-  return parse_trajectory(
-      std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), format,
-      path.string());
+  return parse_trajectory(io::read_file_text(path), format, path.string());
 }
 
 std::string format_trajectory(const Trajectory& trajectory, TrajectoryFormat format) {
