@@ -49,6 +49,11 @@ namespace {
 constexpr std::size_t kBaseScans = 8;
 constexpr std::uint64_t kSeed = 20240607;
 
+}  // namespace
+
+// Not in the anonymous namespace: Suite::State (external linkage) holds it.
+namespace detail {
+
 struct EntryState {
   const Case* c = nullptr;
   const Backend* backend = nullptr;
@@ -65,7 +70,9 @@ struct EntryState {
   std::string label;
 };
 
-}  // namespace
+}  // namespace detail
+
+using detail::EntryState;
 
 struct Suite::State {
   BenchOptions options;

@@ -14,21 +14,19 @@
 #include "bfar/io/npy.hpp"
 #include "bfar/io/oxford_png.hpp"
 #include "bfar/io/png_gray.hpp"
+#include "bfar/io/reader_text.hpp"
+#include "bfar/io/png_limits.hpp"
 #include "bfar/core/error.hpp"
 
 namespace bfar::io {
 namespace {
 
+using detail::is_dir;
+
 namespace fs = std::filesystem;
 
-constexpr std::array<std::uint8_t, 8> kPngSignature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
 constexpr std::array<std::uint8_t, 6> kNpyMagic = {0x93, 'N', 'U', 'M', 'P', 'Y'};
 constexpr double kNpyDefaultResolution = 0.0438;
-
-bool is_dir(const fs::path& path) {
-  std::error_code ec;
-  return fs::is_directory(path, ec);
-}
 
 std::optional<std::int64_t> numeric_stem(const fs::path& path) {
   const std::string stem = path.stem().string();

@@ -10,21 +10,21 @@
 #include <utility>
 
 #include "bfar/io/atomic_file.hpp"
+#include "bfar/io/reader_text.hpp"
 #include "bfar/core/error.hpp"
 
 namespace bfar::io {
 namespace {
+
+using detail::trim;
+using detail::plural;
+using detail::is_dir;
 
 namespace fs = std::filesystem;
 
 constexpr const char* kNotADataset =
     "not a dataset sequence folder: expected radar/ (Oxford, Boreas), sensor_data/radar/polar/ "
     "(MulRan) or Navtech_Polar/ (RADIATE)";
-
-bool is_dir(const fs::path& path) {
-  std::error_code ec;
-  return fs::is_directory(path, ec);
-}
 
 bool is_file(const fs::path& path) {
   std::error_code ec;
@@ -41,12 +41,6 @@ std::optional<std::int64_t> parse_int(std::string_view text) noexcept {
 bool all_digits(std::string_view text) noexcept {
   return !text.empty() &&
          std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
-}
-
-std::string_view trim(std::string_view s) noexcept {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-  return s;
 }
 
 std::vector<std::string_view> split_whitespace(std::string_view line) {
@@ -157,10 +151,6 @@ std::vector<IndexEntry> read_radiate_index(std::string_view text, const fs::path
     entries.push_back({*frame, *stamp, line_no});
   });
   return entries;
-}
-
-std::string plural(std::size_t n, const char* one, const char* many) {
-  return std::to_string(n) + " " + (n == 1 ? one : many);
 }
 
 // Joins an index with the folder: see the listing rules in the header.

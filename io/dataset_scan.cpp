@@ -9,14 +9,17 @@
 #include "bfar/io/atomic_file.hpp"
 #include "bfar/io/oxford_png.hpp"
 #include "bfar/io/png_gray.hpp"
+#include "bfar/io/reader_text.hpp"
 #include "bfar/core/error.hpp"
 
 namespace bfar::io {
 namespace {
 
+using detail::load_le;
+
 namespace fs = std::filesystem;
 
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
+constexpr double kFullTurnRad = 2.0 * std::numbers::pi;
 
 void check_preset(const DatasetPreset& preset) {
   if (!(preset.resolution_m > 0.0) || !std::isfinite(preset.resolution_m))
@@ -32,19 +35,13 @@ void check_preset(const DatasetPreset& preset) {
 
 // -θ wrapped into [0, 2π): the MulRan convention of dataset_preset.hpp.
 double negated(double angle) {
-  const double turned = kTwoPi - angle;
-  return turned >= kTwoPi ? turned - kTwoPi : turned;
+  const double turned = kFullTurnRad - angle;
+  return turned >= kFullTurnRad ? turned - kFullTurnRad : turned;
 }
 
 void apply_sweep(ScanU8& scan, SweepDirection sweep) {
   if (sweep == SweepDirection::negated)
     for (double& angle : scan.angles_rad) angle = negated(angle);
-}
-
-std::uint64_t load_le(const std::uint8_t* bytes, std::size_t count) {
-  std::uint64_t value = 0;
-  for (std::size_t i = count; i-- > 0;) value = (value << 8) | bytes[i];
-  return value;
 }
 
 // Navtech rows whose byte 10 is not a valid flag (Boreas-RT): decoded here
@@ -69,7 +66,7 @@ DatasetScan decode_chirp_rows(std::span<const std::uint8_t> bytes, const std::st
   for (std::size_t a = 0; a < scan.azimuths; ++a) {
     const std::uint8_t* row = image.pixels.data() + a * image.width;
     scan.timestamps_us[a] = static_cast<std::int64_t>(load_le(row, 8));
-    scan.angles_rad[a] = static_cast<double>(load_le(row + 8, 2)) / counts * kTwoPi;
+    scan.angles_rad[a] = static_cast<double>(load_le(row + 8, 2)) / counts * kFullTurnRad;
     out.chirp[a] = row[10];
     std::memcpy(scan.row(a), row + kOxfordMetadataColumns, scan.bins);
   }

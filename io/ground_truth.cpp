@@ -9,22 +9,20 @@
 #include "bfar/io/atomic_file.hpp"
 #include "bfar/io/dataset_preset.hpp"
 #include "bfar/io/rigid3.hpp"
+#include "bfar/io/reader_text.hpp"
 #include "bfar/core/error.hpp"
 
 namespace bfar::io {
 namespace {
+
+using detail::trim;
+using detail::plural;
 
 namespace fs = std::filesystem;
 
 // A row of a rotation matrix may be off by float rounding in a CSV; anything
 // worse is not a rotation.
 constexpr double kMaxOrthonormalityError = 1e-3;
-
-std::string_view trim(std::string_view s) noexcept {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-  return s;
-}
 
 void split_commas(std::string_view line, std::vector<std::string_view>& fields) {
   fields.clear();
@@ -83,10 +81,6 @@ std::optional<std::size_t> index_of(std::span<const std::int64_t> stamps, std::i
   const auto it = std::lower_bound(stamps.begin(), stamps.end(), stamp);
   if (it == stamps.end() || *it != stamp) return std::nullopt;
   return static_cast<std::size_t>(it - stamps.begin());
-}
-
-std::string plural(std::size_t n, const char* one, const char* many) {
-  return std::to_string(n) + " " + (n == 1 ? one : many);
 }
 
 std::vector<std::size_t> column_indices(const CsvReader& csv, std::size_t line_no,

@@ -17,14 +17,16 @@
 #include "bfar/io/atomic_file.hpp"
 #include "bfar/io/png_encode.hpp"
 #include "bfar/io/png_limits.hpp"
+#include "bfar/io/reader_text.hpp"
 #include "bfar/core/error.hpp"
 
 namespace bfar::io {
 namespace {
 
+using detail::load_le;
+
 namespace fs = std::filesystem;
 
-constexpr std::array<std::uint8_t, 8> kPngSignature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
 // Signature (8), IHDR length and type (8), width and height (8), bit depth.
 constexpr std::size_t kIhdrBitDepthOffset = 24;
 // Enough for the chunks that precede the image data in any ordinary file.
@@ -155,12 +157,6 @@ void check_size(const std::string& path, const png_image& image, const OxfordRea
   if (static_cast<std::uint64_t>(width) * height > kMaxImageBytes)
     fail(path, "is " + std::to_string(width) + " x " + std::to_string(height) +
                    " pixels: too large for a radar scan");
-}
-
-std::uint64_t load_le(const std::uint8_t* bytes, std::size_t count) {
-  std::uint64_t value = 0;
-  for (std::size_t i = count; i-- > 0;) value = (value << 8) | bytes[i];
-  return value;
 }
 
 void store_le(std::uint8_t* bytes, std::uint64_t value, std::size_t count) {

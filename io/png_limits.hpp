@@ -1,7 +1,9 @@
-// Internal to io/: the bound both PNG decoders put on the image size a
-// header may claim before its pixels are allocated.
+// Internal to io/: what the PNG readers check before decoding: the file's
+// signature, and the bound both decoders put on the image size a header may
+// claim before its pixels are allocated.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -9,6 +11,9 @@
 #include "bfar/core/error.hpp"
 
 namespace bfar::io {
+
+/// The first 8 bytes of every PNG file.
+inline constexpr std::array<std::uint8_t, 8> kPngSignature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
 
 /// Deflate expands at most 1032:1 (RFC 1951: a 258-byte match per 2 bits),
 /// so a PNG of `file_bytes` bytes cannot hold more than 1032 x file_bytes

@@ -22,7 +22,7 @@ Mat transpose(const Mat& a) noexcept {
   return {a[0], a[3], a[6], a[1], a[4], a[7], a[2], a[5], a[8]};
 }
 
-Vec apply(const Mat& a, const Vec& v) noexcept {
+Vec mat_vec(const Mat& a, const Vec& v) noexcept {
   return {a[0] * v[0] + a[1] * v[1] + a[2] * v[2], a[3] * v[0] + a[4] * v[1] + a[5] * v[2],
           a[6] * v[0] + a[7] * v[1] + a[8] * v[2]};
 }
@@ -68,7 +68,7 @@ Vec log_so3(const Mat& r) noexcept {
 Rigid3 Rigid3::operator*(const Rigid3& b) const noexcept {
   Rigid3 c;
   c.R = multiply(R, b.R);
-  const Vec bt = apply(R, b.t);
+  const Vec bt = mat_vec(R, b.t);
   c.t = {bt[0] + t[0], bt[1] + t[1], bt[2] + t[2]};
   return c;
 }
@@ -76,7 +76,7 @@ Rigid3 Rigid3::operator*(const Rigid3& b) const noexcept {
 Rigid3 Rigid3::inverse() const noexcept {
   Rigid3 inv;
   inv.R = transpose(R);
-  const Vec rt = apply(inv.R, t);
+  const Vec rt = mat_vec(inv.R, t);
   inv.t = {-rt[0], -rt[1], -rt[2]};
   return inv;
 }

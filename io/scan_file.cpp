@@ -10,6 +10,7 @@
 #include "bfar/io/atomic_file.hpp"
 #include "bfar/io/npy.hpp"
 #include "bfar/io/oxford_png.hpp"
+#include "bfar/io/png_limits.hpp"
 #include "bfar/core/error.hpp"
 
 namespace bfar::io {
@@ -17,7 +18,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr std::array<std::uint8_t, 8> kPngSignature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
 constexpr std::array<std::uint8_t, 6> kNpyMagic = {0x93, 'N', 'U', 'M', 'P', 'Y'};
 
 template <std::size_t N>

@@ -13,8 +13,6 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-double db_to_linear(double db) { return std::pow(10.0, db / 10.0); }
-
 void require(bool ok, const char* field, double value, const char* reason) {
   if (!ok) throw ConfigError(std::string("radar.") + field, number_text(value), reason);
 }

@@ -32,11 +32,15 @@
 
 #include <array>
 #include <bit>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
 namespace bfar::sim {
+
+/// A power ratio in dB as a linear factor.
+inline double db_to_linear(double db) { return std::pow(10.0, db / 10.0); }
 
 struct RadarConfig {
   // Geometry and timing (Oxford's Navtech CTS350-X).

@@ -5,12 +5,12 @@
 #include <cmath>
 #include <utility>
 
+#include "bfar/sim/radar_model.hpp"
 #include "bfar/sim/scan_renderer.hpp"
 
 namespace bfar::sim {
 namespace {
 
-double db_to_linear(double db) { return std::pow(10.0, db / 10.0); }
 
 }  // namespace
 

@@ -19,7 +19,6 @@ constexpr std::size_t kGroundStep = 24;
 /// Power reaching a wall over a low object (car, rail) in front of it: -3 dB.
 constexpr double kLowTransmission = 0.5;
 
-double db_to_linear(double db) { return std::pow(10.0, db / 10.0); }
 
 /// Angle in [0, 2 pi).
 double wrap_positive(double a) {

@@ -9,7 +9,6 @@
 namespace bfar::sim {
 namespace {
 
-double db_to_linear(double db) { return std::pow(10.0, db / 10.0); }
 
 /// 20 log10(2): counts per octave of power (v = 20 log10 P).
 constexpr float kCountsPerLog2 = 6.02059991f;

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <cstdint>
+#include <numbers>
 
 #include "bfar/sim/scenario.hpp"
 #include "bfar/sim/trajectory.hpp"
@@ -37,6 +38,9 @@ struct Scene {
 Scene build_scene(const SceneRequest& request);
 
 namespace detail {
+
+/// pi, for the scene builders (scene_*.cpp).
+inline constexpr double kPi = std::numbers::pi;
 // One builder per scenario (scene_<name>.cpp); each fills world and returns
 // the trajectory. `world.lanes[0]` is the ego route when traffic uses it.
 Trajectory build_urban(const SceneRequest& request, World& world);

@@ -14,9 +14,8 @@
 namespace bfar::sim::detail {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
-Route make_route(Xoshiro256pp& rng, double length) {
+Route open_route(Xoshiro256pp& rng, double length) {
   Route route(io::Pose2{0.0, 0.0, rng.uniform(-kPi, kPi)});
   route.add_line(rng.uniform(80.0, 250.0));
   while (route.length() < length) {
@@ -33,7 +32,7 @@ Route make_route(Xoshiro256pp& rng, double length) {
 Trajectory build_open(const SceneRequest& request, World& world) {
   const std::uint64_t seed = request.seed;
   Xoshiro256pp route_rng(stream_seed(seed, Stream::route));
-  Route route = make_route(route_rng, request.route_length_m);
+  Route route = open_route(route_rng, request.route_length_m);
   const double s_lo = -220.0, s_hi = route.length() + 220.0;
   Xoshiro256pp rng(stream_seed(seed, Stream::world));
 

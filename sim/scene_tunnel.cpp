@@ -16,13 +16,12 @@
 namespace bfar::sim::detail {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 /// Arc length of the start stop (stops must lie inside the route: one 5 cm grid step).
 constexpr double kStartStop = 0.05;
 constexpr double kLeft = 3.0, kRight = -6.0;
 constexpr double kNicheHalf = 1.75, kNicheDepth = 1.2;
 
-Route make_route(Xoshiro256pp& rng, double length) {
+Route tunnel_route(Xoshiro256pp& rng, double length) {
   Route route(io::Pose2{0.0, 0.0, rng.uniform(-kPi, kPi)});
   route.add_line(rng.uniform(150.0, 400.0));
   while (route.length() < length) {
@@ -39,7 +38,7 @@ Route make_route(Xoshiro256pp& rng, double length) {
 Trajectory build_tunnel(const SceneRequest& request, World& world) {
   const std::uint64_t seed = request.seed;
   Xoshiro256pp route_rng(stream_seed(seed, Stream::route));
-  Route route = make_route(route_rng, request.route_length_m);
+  Route route = tunnel_route(route_rng, request.route_length_m);
   const double s_lo = -220.0, s_hi = route.length() + 220.0;
   Xoshiro256pp rng(stream_seed(seed, Stream::world));
   const SurfaceModel wall = parts::tunnel_wall();

@@ -21,7 +21,6 @@
 namespace bfar::sim::detail {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 constexpr double kLane = 1.75;  // ego lane centre, left of the centreline
 
 // Street centre lines along one axis: positions and half widths, indexed
@@ -64,7 +63,7 @@ struct Dir {
 };
 
 // The route: a walk on the grid. Returns the route and the stops.
-Route make_route(const Grid& g, Xoshiro256pp& rng, double length, std::vector<Stop>& stops) {
+Route urban_route(const Grid& g, Xoshiro256pp& rng, double length, std::vector<Stop>& stops) {
   int ni = 1, nk = 0;  // next intersection
   Dir d{1, 0};
   double px = g.x.pos(0) + 0.35 * (g.x.pos(1) - g.x.pos(0)), py = g.y.pos(0) + kLane;
@@ -249,7 +248,7 @@ Trajectory build_urban(const SceneRequest& request, World& world) {
                   StreetAxis(stream_seed(seed, Stream::route, 2), count)};
   Xoshiro256pp route_rng(stream_seed(seed, Stream::route));
   std::vector<Stop> stops;
-  Route route = make_route(grid, route_rng, request.route_length_m, stops);
+  Route route = urban_route(grid, route_rng, request.route_length_m, stops);
 
   // Everything within sensor range of the route (plus a margin for the
   // parallax of a scan) is generated.

@@ -14,13 +14,14 @@
 #include "bfar/eval/rpe.hpp"
 #include "bfar/core/error.hpp"
 #include "eval_test_support.hpp"
+#include "../test_units.hpp"
 
 namespace bfar::eval {
 namespace {
 
 using test::kPi;
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
+using bfar::test::kDegPerRad;
 
 TEST(KittiDrift, StraightLineWithScaleError) {
   // 1 m per frame, 1001 frames: d_i = i. For a start f and a length L the
@@ -91,7 +92,7 @@ TEST(KittiDrift, YawRateErrorGivesRotationDrift) {
     est[i].yaw = 0.001 * static_cast<double>(i);
   }
   const SequenceDrift d = kitti_drift(est, gt, {{100}, 10});
-  EXPECT_NEAR(*d.overall.rot_err_deg_per_100m, 0.101 / 100.0 * kDeg * 100.0, 1e-9);
+  EXPECT_NEAR(*d.overall.rot_err_deg_per_100m, 0.101 / 100.0 * kDegPerRad * 100.0, 1e-9);
 }
 
 TEST(KittiDrift, InvariantToTheWorldFrames) {
@@ -284,8 +285,8 @@ TEST(Rpe, KnownPerFrameErrors) {
   EXPECT_EQ(r->pairs, 40u);
   EXPECT_NEAR(r->trans_mean_m, 0.2, 1e-9);
   EXPECT_NEAR(r->trans_rmse_m, std::sqrt((0.01 + 0.09) / 2.0), 1e-9);
-  EXPECT_NEAR(r->rot_mean_deg, 0.02 * kDeg, 1e-9);
-  EXPECT_NEAR(r->rot_rmse_deg, std::sqrt((1e-4 + 9e-4) / 2.0) * kDeg, 1e-9);
+  EXPECT_NEAR(r->rot_mean_deg, 0.02 * kDegPerRad, 1e-9);
+  EXPECT_NEAR(r->rot_rmse_deg, std::sqrt((1e-4 + 9e-4) / 2.0) * kDegPerRad, 1e-9);
   EXPECT_NEAR(r->trans_m[0], 0.1, 1e-9);
   EXPECT_NEAR(r->trans_m[1], 0.3, 1e-9);
 }
@@ -296,8 +297,8 @@ TEST(Rpe, TurningOnTheSpot) {
   // translation; no distance travelled, so no drift value; ATE 0 both ways.
   std::vector<io::Pose2> gt, est;
   for (int i = 0; i < 30; ++i) {
-    gt.push_back({0, 0, io::wrap_angle(2.0 * i / kDeg)});
-    est.push_back({0, 0, io::wrap_angle(2.2 * i / kDeg)});
+    gt.push_back({0, 0, io::wrap_angle(2.0 * i / kDegPerRad)});
+    est.push_back({0, 0, io::wrap_angle(2.2 * i / kDegPerRad)});
   }
   const auto r = rpe(est, gt);
   ASSERT_TRUE(r.has_value());

@@ -9,11 +9,12 @@
 #include "bfar/io/dataset_preset.hpp"
 #include "bfar/io/rigid3.hpp"
 #include "bfar/core/error.hpp"
+#include "../test_units.hpp"
 
 namespace bfar::io {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using bfar::test::kPi;
 
 TEST(DatasetPresetTest, NamesParseAndPrintBack) {
   for (const DatasetFormat f : {DatasetFormat::oxford, DatasetFormat::boreas, DatasetFormat::mulran,

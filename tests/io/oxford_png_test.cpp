@@ -23,12 +23,13 @@
 
 #include "bfar/core/error.hpp"
 #include "io_test_support.hpp"
+#include "../test_units.hpp"
 
 namespace bfar::io {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kPi = std::numbers::pi;
+using bfar::test::kPi;
 
 class OxfordPngTest : public test::ScratchDirTest {};
 

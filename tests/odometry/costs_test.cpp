@@ -21,15 +21,16 @@
 #include "bfar/odometry/surface_points.hpp"
 #include "registration_scene.hpp"
 #include "surface_test_support.hpp"
+#include "../test_units.hpp"
 
 namespace bfar::odometry {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+using bfar::test::kRadPerDeg;
 
 // An anisotropic target covariance: 1 m^2 along a wall at 30 deg, 0.01 m^2 across.
 Eigen::Matrix2d anisotropic_covariance() {
-  const double a = 30.0 * kDeg;
+  const double a = 30.0 * kRadPerDeg;
   Eigen::Matrix2d r;
   r << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
   return r * Eigen::Vector2d(1.0, 0.01).asDiagonal() * r.transpose();
@@ -155,7 +156,7 @@ TEST(Costs, ResidualWeightsFollowTheirDefinition) {
 // The scene of registration_scene.hpp: registering one-to-many from the
 // identity must find `truth`.
 void expect_recovers_offset(CostKind cost, LossKind loss, double tol_m, double tol_deg) {
-  const io::Pose2 truth{0.5, -0.3, 3.0 * kDeg};
+  const io::Pose2 truth{0.5, -0.3, 3.0 * kRadPerDeg};
   test::RegistrationScene scene;
   ASSERT_NO_FATAL_FAILURE(test::make_registration_scene(truth, scene));
   const std::vector<SurfacePoint>& source = scene.source;
@@ -171,7 +172,7 @@ void expect_recovers_offset(CostKind cost, LossKind loss, double tol_m, double t
   EXPECT_EQ(result.status, RegistrationStatus::converged);
   EXPECT_NEAR(result.pose.x, truth.x, tol_m) << to_string(cost);
   EXPECT_NEAR(result.pose.y, truth.y, tol_m) << to_string(cost);
-  EXPECT_NEAR(result.pose.yaw / kDeg, truth.yaw / kDeg, tol_deg) << to_string(cost);
+  EXPECT_NEAR(result.pose.yaw / kRadPerDeg, truth.yaw / kRadPerDeg, tol_deg) << to_string(cost);
   EXPECT_GE(result.correspondences, 3 * source.size() / 2);  // one-to-many
   EXPECT_GT(result.inliers, 0u);
   EXPECT_LE(result.inliers, result.correspondences);

@@ -5,11 +5,12 @@
 #include <vector>
 
 #include "bfar/odometry/keyframes.hpp"
+#include "../test_units.hpp"
 
 namespace bfar::odometry {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+using bfar::test::kRadPerDeg;
 // CFEAR's policy, the defaults: 1.5 m or 5 deg.
 constexpr KeyframeSettings kPolicy{.keyframe_distance_m = 1.5, .keyframe_angle_deg = 5.0};
 
@@ -19,9 +20,9 @@ TEST(Keyframes, DueAfterDistanceOrAngle) {
   EXPECT_FALSE(keyframe_due(last, at(1.49, 0.0), kPolicy));
   EXPECT_TRUE(keyframe_due(last, at(1.5, 0.0), kPolicy));
   EXPECT_TRUE(keyframe_due(last, at(-1.6, 0.0), kPolicy));  // reversing counts
-  EXPECT_FALSE(keyframe_due(last, at(0.2, 4.9 * kDeg), kPolicy));
-  EXPECT_TRUE(keyframe_due(last, at(0.2, 5.01 * kDeg), kPolicy));
-  EXPECT_TRUE(keyframe_due(last, at(0.0, -6.0 * kDeg), kPolicy));
+  EXPECT_FALSE(keyframe_due(last, at(0.2, 4.9 * kRadPerDeg), kPolicy));
+  EXPECT_TRUE(keyframe_due(last, at(0.2, 5.01 * kRadPerDeg), kPolicy));
+  EXPECT_TRUE(keyframe_due(last, at(0.0, -6.0 * kRadPerDeg), kPolicy));
   EXPECT_FALSE(keyframe_due(last, last, kPolicy));
 }
 

@@ -21,11 +21,12 @@
 #include "bfar/core/error.hpp"
 #include "bfar/odometry/odometry.hpp"
 #include "synthetic_radar.hpp"
+#include "../test_units.hpp"
 
 namespace bfar::odometry {
 namespace {
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
+using bfar::test::kDegPerRad;
 
 struct Sequence {
   std::vector<ScanU8> scans;
@@ -86,7 +87,7 @@ class SyntheticSequence : public ::testing::Test {
         const io::Pose2 error =
             io::between(io::between(seq().truth[i - 1], seq().truth[i]), step.relative);
         d.mean_rpe_m += error.translation_norm();
-        d.mean_rpe_deg += std::abs(error.yaw) * kDeg;
+        d.mean_rpe_deg += std::abs(error.yaw) * kDegPerRad;
       }
       d.degenerate += step.degenerate ? 1 : 0;
       d.keyframes += step.keyframe ? 1 : 0;
@@ -98,7 +99,7 @@ class SyntheticSequence : public ::testing::Test {
     d.mean_rpe_deg /= static_cast<double>(n);
     const io::Pose2 error = io::between(seq().truth.back(), last);
     d.final_translation_percent = 100.0 * error.translation_norm() / seq().path_m;
-    d.final_yaw_deg = error.yaw * kDeg;
+    d.final_yaw_deg = error.yaw * kDegPerRad;
     return d;
   }
 
@@ -254,7 +255,7 @@ TEST_F(SyntheticSequence, DegenerateScansAreFlaggedAndTheSequenceRecovers) {
   for (const std::size_t i : {9u, 12u, 15u}) {
     const io::Pose2 error = io::between(seq().truth[i], steps[i].pose);
     EXPECT_LT(error.translation_norm(), 0.6) << i;
-    EXPECT_LT(std::abs(error.yaw) * kDeg, 1.0) << i;
+    EXPECT_LT(std::abs(error.yaw) * kDegPerRad, 1.0) << i;
   }
 }
 

@@ -19,6 +19,7 @@
 #include "bfar/odometry/registration.hpp"
 #include "../counting_new.hpp"
 #include "registration_scene.hpp"
+#include "../test_units.hpp"
 
 namespace {
 long long allocations() { return g_news.load(std::memory_order_relaxed); }
@@ -27,8 +28,8 @@ long long allocations() { return g_news.load(std::memory_order_relaxed); }
 namespace bfar::odometry {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-const io::Pose2 kTruth{0.5, -0.3, 3.0 * kDeg};
+using bfar::test::kRadPerDeg;
+const io::Pose2 kTruth{0.5, -0.3, 3.0 * kRadPerDeg};
 
 TEST(RegistrationAllocation, AssociationAndBuildAllocateNothingOnceWarm) {
   test::RegistrationScene scene;
@@ -50,7 +51,7 @@ TEST(RegistrationAllocation, AssociationAndBuildAllocateNothingOnceWarm) {
   const long long before = allocations();
   std::size_t fewest = most;
   for (int k = 0; k < 50; ++k) {
-    const io::Pose2 pose{0.02 * k - 0.5, 0.01 * k, (0.1 * k - 2.0) * kDeg};
+    const io::Pose2 pose{0.02 * k - 0.5, 0.01 * k, (0.1 * k - 2.0) * kRadPerDeg};
     round(pose, k % 2 == 0 ? 6.0 : 3.0);
     fewest = std::min(fewest, matches.size());
   }
@@ -68,7 +69,7 @@ long long align_allocations(Registration& registration, std::span<const SurfaceP
   settings.coarse_association_factor = 1.0;
   settings.max_iterations = 3;
   settings.solver_function_tolerance = 1e-15;  // never CONVERGENCE: all 3 iterations
-  const io::Pose2 guess{-0.4, 0.3, 1.0 * kDeg};
+  const io::Pose2 guess{-0.4, 0.3, 1.0 * kRadPerDeg};
   registration.align(source, window, guess, settings);  // warm
   const long long before = allocations();
   const RegistrationResult r = registration.align(source, window, guess, settings);

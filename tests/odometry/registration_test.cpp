@@ -22,12 +22,13 @@
 #include "bfar/odometry/registration.hpp"
 #include "bfar/odometry/robust_loss.hpp"
 #include "registration_scene.hpp"
+#include "../test_units.hpp"
 
 namespace bfar::odometry {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-const io::Pose2 kTruth{0.5, -0.3, 3.0 * kDeg};
+using bfar::test::kRadPerDeg;
+const io::Pose2 kTruth{0.5, -0.3, 3.0 * kRadPerDeg};
 
 ceres::Problem::Options unowned() {
   ceres::Problem::Options options;
@@ -134,12 +135,12 @@ TEST(Registration, OneBlockIsBitForBitTheProblemOfOneBlockPerCorrespondence) {
         // The associations of a round started from a guess off the truth
         // (residuals on both sides of the Huber knee).
         Registration registration;
-        registration.align(scene.source, scene.window, io::Pose2{0.2, -0.1, 1.0 * kDeg},
+        registration.align(scene.source, scene.window, io::Pose2{0.2, -0.1, 1.0 * kRadPerDeg},
                            settings);
         const std::span<const Correspondence> matches = registration.correspondences();
         ASSERT_GT(matches.size(), 100u) << what;
 
-        double x_ref[3] = {0.1, 0.05, -0.5 * kDeg};
+        double x_ref[3] = {0.1, 0.05, -0.5 * kRadPerDeg};
         double x_one[3] = {x_ref[0], x_ref[1], x_ref[2]};
         PerCorrespondenceProblem reference(kind, loss, weighting == ResidualWeighting::uniform,
                                            x_ref, matches, scene.source, scene.window);
@@ -190,7 +191,7 @@ TEST(Registration, StopsWithNotConvergedWhenRoundsAndIterationsRunOut) {
   RegistrationSettings settings;
   settings.max_rounds = 1;  // the coarse round only: never a settled fine round
   settings.max_iterations = 1;
-  const io::Pose2 guess{-0.5, 0.4, -2.0 * kDeg};
+  const io::Pose2 guess{-0.5, 0.4, -2.0 * kRadPerDeg};
   Registration registration;
   const RegistrationResult r = registration.align(scene.source, scene.window, guess, settings);
   EXPECT_FALSE(r.converged);
@@ -219,7 +220,7 @@ TEST(Registration, ReportsSolverFailedWhenTheResidualsAreNotFinite) {
   window.add(0, 0, io::Pose2{}, broken);
   RegistrationSettings settings;
   settings.cost = CostKind::p2l;
-  const io::Pose2 guess{0.3, -0.2, 2.0 * kDeg};
+  const io::Pose2 guess{0.3, -0.2, 2.0 * kRadPerDeg};
   Registration registration;
   const RegistrationResult r = registration.align(scene.source, window, guess, settings);
   EXPECT_FALSE(r.converged);
@@ -239,7 +240,7 @@ TEST(Registration, ReportsNonFiniteWhenTheCostIsNot) {
   RegistrationSettings settings;
   settings.loss = LossKind::cauchy;
   settings.loss_scale = std::numeric_limits<double>::infinity();
-  const io::Pose2 guess{0.3, -0.2, 2.0 * kDeg};
+  const io::Pose2 guess{0.3, -0.2, 2.0 * kRadPerDeg};
   Registration registration;
   const RegistrationResult r = registration.align(scene.source, scene.window, guess, settings);
   EXPECT_FALSE(r.converged);

@@ -18,11 +18,12 @@
 #include "bfar/odometry/odometry.hpp"
 #include "bfar/odometry/scan_faults.hpp"
 #include "synthetic_radar.hpp"
+#include "../test_units.hpp"
 
 namespace bfar::odometry {
 namespace {
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
+using bfar::test::kDegPerRad;
 
 enum class Fault { zero, saturated, half_invalid, duplicate, shuffled };
 
@@ -190,9 +191,9 @@ TEST(ScanFaults, ALongDriveWithRandomFaultsNeverLiesAndRecovers) {
     const io::Pose2 tru = io::between(truth[i - 1], truth[i + 2]);
     const io::Pose2 miss = io::between(tru, est);
     worst_m = std::max(worst_m, miss.translation_norm());
-    worst_deg = std::max(worst_deg, std::abs(miss.yaw) * kDeg);
+    worst_deg = std::max(worst_deg, std::abs(miss.yaw) * kDegPerRad);
     EXPECT_LT(miss.translation_norm(), 0.7) << "across the fault at " << i;
-    EXPECT_LT(std::abs(miss.yaw) * kDeg, 1.0) << "across the fault at " << i;
+    EXPECT_LT(std::abs(miss.yaw) * kDegPerRad, 1.0) << "across the fault at " << i;
   }
   EXPECT_EQ(flagged, k);
 
@@ -201,9 +202,9 @@ TEST(ScanFaults, ALongDriveWithRandomFaultsNeverLiesAndRecovers) {
   std::printf("%zu faults in %zu scans: worst miss across a fault %.3f m %.3f deg; end %.3f m "
               "%.3f deg over %.0f m\n",
               k, kScans, worst_m, worst_deg, end_error.translation_norm(),
-              end_error.yaw * kDeg, 8.0 * 0.25 * static_cast<double>(kScans));
+              end_error.yaw * kDegPerRad, 8.0 * 0.25 * static_cast<double>(kScans));
   EXPECT_LT(end_error.translation_norm(), 3.0);
-  EXPECT_LT(std::abs(end_error.yaw) * kDeg, 2.0);
+  EXPECT_LT(std::abs(end_error.yaw) * kDegPerRad, 2.0);
 }
 
 }  // namespace

@@ -10,11 +10,12 @@
 
 #include "bfar/core/error.hpp"
 #include "bfar/sim/trajectory.hpp"
+#include "../test_units.hpp"
 
 namespace bfar::sim {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using bfar::test::kPi;
 
 /// Midpoint-rule integration of the heading, 10^6 steps: slow but plainly right.
 io::Pose2 integrate(const io::Pose2& start, double length, double k0, double rate) {

@@ -20,6 +20,7 @@
 #include "bfar/sim/random.hpp"
 #include "bfar/sim/sequence_writer.hpp"
 #include "sim_test_support.hpp"
+#include "../test_units.hpp"
 
 namespace bfar::sim {
 namespace {
@@ -29,7 +30,7 @@ using test::pole;
 using test::quiet_radar;
 using test::straight_drive;
 
-constexpr double kPi = std::numbers::pi;
+using bfar::test::kPi;
 
 SimulatorConfig config_of(Scenario scenario, std::uint64_t seed, std::size_t frames) {
   SimulatorConfig c;
