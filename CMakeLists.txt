@@ -8,6 +8,7 @@ option(BFAR_BUILD_BENCH "Build the Google Benchmark suites (bfar_benchmarks, bfa
        ${PROJECT_IS_TOP_LEVEL})
 option(BFAR_BUILD_PYTHON "Build the Python extension bfar._bfar (python/, needs nanobind)" OFF)
 option(BFAR_WERROR "Treat compiler warnings as errors (CI)" OFF)
+option(BFAR_UNITY_BUILD "Compile each target as unity sources of up to 8 files (build time only)" ON)
 set(BFAR_WITH_OPENCL AUTO CACHE STRING "Build the OpenCL backend: AUTO (when OpenCL is found), ON, OFF")
 set_property(CACHE BFAR_WITH_OPENCL PROPERTY STRINGS AUTO ON OFF)
 

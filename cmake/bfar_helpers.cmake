@@ -13,6 +13,30 @@ function(bfar_target_defaults target)
   endif()
 endfunction()
 
+# bfar_unity_build(<target>): compile the target's sources as unity
+# sources of up to 8 files each (BFAR_UNITY_BUILD, on by default). Why: the
+# header-only libraries cost more than the code. CLI11 2.1 instantiates its
+# validators and parsers in every file that includes it (~10 s a file at
+# -O2, 48 s under the sanitizers), and GoogleTest, nlohmann-json and Eigen
+# are parsed again by each of ~60 test files; the CLI's 29 files went from
+# 447 to 114 s of compile time. The price: file-local names must be unique
+# within a target (one shared definition instead of copies), which the
+# unity build checks at compile time.
+function(bfar_unity_build target)
+  if(BFAR_UNITY_BUILD)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  endif()
+endfunction()
+
+# Extra compile flags, after the build type's, of the libraries (with the
+# backends' objects) and of the CLI's own code. The sanitizer lane
+# (scripts/common.sh) builds the libraries at -O2, where the suites spend
+# their run time (loops vectorised, the sanitizers' checks a vector at a
+# time: the grid and CLI odometry tests ran 4-9x faster than at -O1), and
+# the CLI at -O0 (CLI11's templates; the CLI's work is the libraries').
+set(BFAR_LIBRARY_FLAGS "" CACHE STRING "Extra compile flags of the libraries")
+set(BFAR_CLI_FLAGS "" CACHE STRING "Extra compile flags of the bfar command line's own code")
+
 # bfar_library(<folder> [INTERNAL] SOURCES ... [PUBLIC_HEADERS ...] [DEPS ...]
 #              [PRIVATE_DEPS ...]):
 # the static library bfar_<folder>, exported as bfar::<folder>, built as C++20
@@ -33,6 +57,8 @@ function(bfar_library folder)
                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   bfar_target_defaults(${target})
+  bfar_unity_build(${target})
+  target_compile_options(${target} PRIVATE ${BFAR_FUZZ_COVERAGE} ${BFAR_LIBRARY_FLAGS})
   if(ARG_INTERNAL)
     return()
   endif()

@@ -8,6 +8,7 @@ function(bfar_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest_main)
   bfar_target_defaults(${name})
+  bfar_unity_build(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
                        PROPERTIES ENVIRONMENT "BFAR_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
 endfunction()
@@ -42,7 +43,8 @@ if(BFAR_BUILD_APPS)
   bfar_test(cli_tests SOURCES apps/cli_test.cpp DEPS bfar::detector bfar::io nlohmann_json::nlohmann_json)
   target_compile_definitions(cli_tests PRIVATE BFAR_EXE="$<TARGET_FILE:bfar>")
   add_dependencies(cli_tests bfar)
-  bfar_test(cli_odometry_tests SOURCES apps/cli_odometry_test.cpp DEPS nlohmann_json::nlohmann_json)
+  bfar_test(cli_odometry_tests SOURCES apps/cli_odometry_test.cpp
+    DEPS bfar::sim nlohmann_json::nlohmann_json)
   target_compile_definitions(cli_odometry_tests PRIVATE BFAR_EXE="$<TARGET_FILE:bfar>")
   add_dependencies(cli_odometry_tests bfar)
   # The faults of long runs: Ctrl-C, unwritable --out, full disk, recording, gaps.
