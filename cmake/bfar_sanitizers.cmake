@@ -18,9 +18,11 @@ if(BFAR_SANITIZE)
   add_compile_options(${BFAR_SANITIZER_FLAGS})
   add_link_options(-fsanitize=address,undefined)
   if(BFAR_BUILD_FUZZ)
-    # Coverage feedback in the libraries, so the fuzz targets of fuzz/ link
-    # against the same objects the tests use (one build serves both).
-    add_compile_options(-fsanitize=fuzzer-no-link)
+    # Coverage feedback in the libraries (bfar_library and the backends'
+    # objects add it), so the fuzz targets of fuzz/ link against the same
+    # objects the tests use (one build serves both). The suites and the CLI
+    # are not fuzzed and go without: it costs ~10 % of compile and run time.
+    set(BFAR_FUZZ_COVERAGE -fsanitize=fuzzer-no-link)
   endif()
   # Eigen picks its aligned allocator by a macro: GCC's ASan defines
   # __SANITIZE_ADDRESS__, under which Eigen's Memory.h sets

@@ -12,12 +12,12 @@ BFAR_BUILD=${BFAR_BUILD:-$BFAR_ROOT/build}
 # plots `bfar odometry`, `bfar grid` and `bfar experiments` write); python3-dev
 # and python3-venv for the Python package (scripts/test builds and tests it);
 # clang and its sanitizer and libFuzzer runtimes for scripts/test's sanitizer
-# lane and fuzz runs (bfar_sanitizer_lane below).
+# lane and fuzz runs, and lld, its linker (bfar_sanitizer_lane below).
 BFAR_PACKAGES=(g++ cmake make libpng-dev libcli11-dev nlohmann-json3-dev libtbb-dev libgtest-dev
                libbenchmark-dev pocl-opencl-icd ocl-icd-opencl-dev opencl-headers
                opencl-clhpp-headers clinfo libeigen3-dev libceres-dev libopenmpi-dev openmpi-bin
                python3 python3-matplotlib python3-numpy python3-dev python3-venv
-               clang libclang-rt-14-dev)
+               clang libclang-rt-14-dev lld)
 
 bfar_install_packages() {
   local missing=() pkg
@@ -81,7 +81,12 @@ bfar_python_install() {
 # (bfar_benchmarks: timings, no assertions), no Python extension (an
 # uninstrumented python3 cannot load an ASan-built module without
 # LD_PRELOADing the runtime, and the interpreter's own allocations would
-# drown LeakSanitizer; pytest runs in the Release lane). ccache is used when
+# drown LeakSanitizer; pytest runs in the Release lane). The suites are
+# built at -O1, the libraries at -O2 (BFAR_LIBRARY_FLAGS: where the suites
+# spend their run time, loops vectorised), the CLI's own code at -O0
+# (BFAR_CLI_FLAGS: CLI11's templates; its work is the libraries'). Debug information
+# is line tables only (what the sanitizers' stack traces print; full -g
+# costs a quarter more compile time), linked with lld. ccache is used when
 # installed.
 BFAR_SAN_BUILD=${BFAR_SAN_BUILD:-$BFAR_ROOT/build-san}
 
@@ -91,7 +96,8 @@ bfar_sanitizer_build() {
   command -v ccache >/dev/null &&
     launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
   cmake -S "$BFAR_ROOT" -B "$BFAR_SAN_BUILD" -DCMAKE_CXX_COMPILER=clang++ \
-    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
+    -DBFAR_LIBRARY_FLAGS=-O2 -DBFAR_CLI_FLAGS=-O0 -DCMAKE_EXE_LINKER_FLAGS=-fuse-ld=lld \
     -DBFAR_WERROR=$werror -DBFAR_BUILD_TESTS=ON -DBFAR_BUILD_FUZZ=ON -DBFAR_BUILD_BENCH=OFF \
     -DBFAR_BUILD_PYTHON=OFF -DBFAR_FUZZ_SECONDS="${BFAR_FUZZ_SECONDS:-15}" "${launcher[@]}" "$@" \
     >/dev/null

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 
+#include "../simulated_sequences.hpp"
 #include "cli_runner.hpp"
 
 namespace {
@@ -42,12 +43,14 @@ class CliOdometry : public ::testing::Test {
   static void SetUpTestSuite() {
     fs::remove_all(scratch_root());
     fs::create_directories(scratch_root());
-    const Result r = bfar("simulate --out " + sequence().string() + " --scenario urban --frames " +
-                          std::to_string(kFrames) + " --seed 3 --json");
-    ASSERT_EQ(r.status, 0) << r.err;
+    // What `bfar simulate --scenario urban --frames 24 --seed 3` writes
+    // (cli_simulate_test checks that command), simulated once for all the
+    // suite's processes.
+    sequence_ = bfar::test::cached_urban_sequence(3, kFrames, "urban-seq");
   }
   static void TearDownTestSuite() { fs::remove_all(scratch_root()); }
-  static fs::path sequence() { return scratch_root() / "urban-seq"; }
+  static fs::path sequence() { return sequence_; }
+  static inline fs::path sequence_;
   static fs::path out(const std::string& name) { return scratch_root() / name; }
 };
 
@@ -101,11 +104,13 @@ TEST_F(CliOdometry, WritesTrajectoriesAndMetricsAndPrintsJson) {
 }
 
 TEST_F(CliOdometry, ResultsDoNotDependOnTheThreadCount) {
+  // Half the drive: read-ahead and detection threads are busy from the
+  // first scans on.
   std::string estimates[2];
   for (int t = 1; t <= 2; ++t) {
     const fs::path dir = out("threads" + std::to_string(t));
     const Result r = bfar("odometry " + sequence().string() + " --out " + dir.string() +
-                          " --no-plot --quiet --threads " + std::to_string(t));
+                          " --no-plot --quiet --frames 12 --threads " + std::to_string(t));
     ASSERT_EQ(r.status, 0) << r.err;
     estimates[t - 1] = slurp(dir / "urban-seq" / "est_tum.txt");
   }

@@ -212,7 +212,7 @@ TEST_F(GridRunTest, FingerprintCoversEverythingButTheCell) {
   EXPECT_NE(fp(s), reference);
   EXPECT_NE(Grid(test::setup_for({seq2_.get()})).fingerprint(0), reference);
   // The text is readable and names the sequence.
-  EXPECT_NE(Grid(base).fingerprint_text(0).find("sequence.name=urban-seed1-16"),
+  EXPECT_NE(Grid(base).fingerprint_text(0).find("sequence.name=urban-seed1\n"),
             std::string::npos);
   EXPECT_EQ(fingerprint_of(""), "cbf29ce484222325");  // the FNV-1a offset basis
 }

@@ -1,7 +1,6 @@
-// Helpers shared by the grid tests: short simulated Oxford-format sequences,
-// written once per build under $BFAR_TEST_TMP/grid-sequences and reused by
-// every test process (ctest runs each test in its own process), and the small
-// grid they all use.
+// Helpers shared by the grid tests: short simulated Oxford-format sequences
+// (shared by every test process, simulated_sequences.hpp) and the small grid
+// they all use.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -18,6 +17,7 @@
 #include <vector>
 
 #include "../apps/cli_runner.hpp"
+#include "../simulated_sequences.hpp"
 #include "bfar/eval/grid/job.hpp"
 #include "bfar/eval/grid/spec.hpp"
 #include "bfar/io/sequence.hpp"
@@ -32,60 +32,14 @@ namespace fs = std::filesystem;
 
 inline constexpr std::size_t kGridTestFrames = 16;
 
-inline fs::path test_root() {
-  const char* root = std::getenv("BFAR_TEST_TMP");
-  return root != nullptr && *root != '\0' ? fs::path(root)
-                                          : fs::temp_directory_path() / "bfar-tests";
-}
+using ::bfar::test::simulator_version_key;
+using ::bfar::test::test_root;
 
-/// The cache key of a simulated sequence: a hash of every scan's stamp and
-/// pose and of the first scan's cells, so that a change of the simulator
-/// (its trajectories or its rendering) makes a new folder instead of reusing
-/// the sequences an older build wrote.
-inline std::string simulator_version_key(const sim::Simulator& simulator) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  const auto add = [&](const void* p, std::size_t n) {
-    for (std::size_t i = 0; i < n; ++i) h = (h ^ static_cast<const unsigned char*>(p)[i]) * 0x100000001b3ull;
-  };
-  for (std::size_t i = 0; i < simulator.frames(); ++i) {
-    const std::int64_t stamp = simulator.stamp_us(i);
-    const io::Pose2 pose = simulator.pose(i);
-    add(&stamp, sizeof stamp);
-    add(&pose.x, sizeof pose.x);
-    add(&pose.y, sizeof pose.y);
-    add(&pose.yaw, sizeof pose.yaw);
-  }
-  sim::ScanRenderer renderer = simulator.make_renderer();
-  ScanU8 scan;
-  simulator.render(0, renderer, scan);
-  add(scan.data.data(), scan.data.size());
-  char text[17];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
-  return text;
-}
-
-/// An urban sequence of kGridTestFrames scans for `seed`, simulated on first
-/// use and kept under its simulator_version_key. The writer is atomic: a
-/// folder that exists is complete, and a concurrent writer of the same folder
-/// losing the race is harmless.
+/// An urban sequence of kGridTestFrames scans for `seed`, named
+/// "urban-seed<seed>", simulated on first use (simulated_sequences.hpp).
 inline fs::path grid_test_sequence(std::uint64_t seed) {
-  sim::SimulatorConfig config;
-  config.scenario = sim::Scenario::urban;
-  config.seed = seed;
-  config.frames = kGridTestFrames;
-  const sim::Simulator simulator(config);
-  const fs::path dir = test_root() / "grid-sequences" /
-                       ("urban-seed" + std::to_string(seed) + "-" +
-                        std::to_string(kGridTestFrames) + "-" + simulator_version_key(simulator));
-  if (fs::is_directory(dir)) return dir;
-  sim::WriteOptions options;
-  options.threads = 2;
-  try {
-    sim::write_oxford_sequence(simulator, dir, options);
-  } catch (const IoError&) {
-    if (!fs::is_directory(dir)) throw;  // not a lost race
-  }
-  return dir;
+  return ::bfar::test::cached_urban_sequence(seed, kGridTestFrames,
+                                             "urban-seed" + std::to_string(seed));
 }
 
 /// The evaluation settings for 16-scan sequences (about 30 m of urban road).

@@ -1,0 +1,90 @@
+// Simulated Oxford-format sequences for the suites, written once and shared:
+// by every test process (ctest runs each test in its own process) and by
+// both lanes of scripts/test, which point BFAR_TEST_CACHE at one folder, so
+// the sanitizer lane reads what the Release lane simulated instead of
+// simulating it again at a tenth of the speed. Each sequence lives under a
+// hash of the simulator's output (simulator_version_key), so a change of the
+// simulator, or a build whose arithmetic differs, writes a new folder rather
+// than reuse a stale one.
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "bfar/core/error.hpp"
+#include "bfar/sim/sequence_writer.hpp"
+#include "bfar/sim/simulator.hpp"
+
+namespace bfar::test {
+
+/// $BFAR_TEST_TMP (each suite's scratch folder, tests/CMakeLists.txt), else
+/// the system's temporary folder.
+inline std::filesystem::path test_root() {
+  const char* root = std::getenv("BFAR_TEST_TMP");
+  return root != nullptr && *root != '\0' ? std::filesystem::path(root)
+                                          : std::filesystem::temp_directory_path() / "bfar-tests";
+}
+
+/// $BFAR_TEST_CACHE, else test_root(): where the shared sequences live.
+inline std::filesystem::path sequence_cache_root() {
+  const char* root = std::getenv("BFAR_TEST_CACHE");
+  return root != nullptr && *root != '\0' ? std::filesystem::path(root) : test_root();
+}
+
+/// The cache key of a simulated sequence: a hash of every scan's stamp and
+/// pose and of the first scan's cells.
+inline std::string simulator_version_key(const sim::Simulator& simulator) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  const auto add = [&](const void* p, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ static_cast<const unsigned char*>(p)[i]) * 0x100000001b3ull;
+  };
+  for (std::size_t i = 0; i < simulator.frames(); ++i) {
+    const std::int64_t stamp = simulator.stamp_us(i);
+    const io::Pose2 pose = simulator.pose(i);
+    add(&stamp, sizeof stamp);
+    add(&pose.x, sizeof pose.x);
+    add(&pose.y, sizeof pose.y);
+    add(&pose.yaw, sizeof pose.yaw);
+  }
+  sim::ScanRenderer renderer = simulator.make_renderer();
+  ScanU8 scan;
+  simulator.render(0, renderer, scan);
+  add(scan.data.data(), scan.data.size());
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
+  return text;
+}
+
+/// The simulated urban drive of `frames` scans for `seed` (what `bfar
+/// simulate --scenario urban --seed S --frames N` writes), in a folder named
+/// `name` (the sequence name runs report), simulated on first use. The writer
+/// is atomic: a folder that exists is complete, and a concurrent writer of
+/// the same folder losing the race is harmless.
+inline std::filesystem::path cached_urban_sequence(std::uint64_t seed, std::size_t frames,
+                                                   const std::string& name) {
+  sim::SimulatorConfig config;
+  config.scenario = sim::Scenario::urban;
+  config.seed = seed;
+  config.frames = frames;
+  const sim::Simulator simulator(config);
+  const std::filesystem::path parent =
+      sequence_cache_root() / "sequences" /
+      ("urban-seed" + std::to_string(seed) + "-" + std::to_string(frames) + "-" +
+       simulator_version_key(simulator));
+  const std::filesystem::path dir = parent / name;
+  if (std::filesystem::is_directory(dir)) return dir;
+  std::filesystem::create_directories(parent);
+  sim::WriteOptions options;
+  options.threads = 2;
+  try {
+    sim::write_oxford_sequence(simulator, dir, options);
+  } catch (const IoError&) {
+    if (!std::filesystem::is_directory(dir)) throw;  // not a lost race
+  }
+  return dir;
+}
+
+}  // namespace bfar::test
