@@ -37,6 +37,13 @@ endfunction()
 set(BFAR_LIBRARY_FLAGS "" CACHE STRING "Extra compile flags of the libraries")
 set(BFAR_CLI_FLAGS "" CACHE STRING "Extra compile flags of the bfar command line's own code")
 
+# bfar_library_code(<target>): what a library's code (bfar_library, the
+# backends' object libraries) is compiled with beyond the defaults: the
+# fuzzers' coverage (sanitizer lane) and BFAR_LIBRARY_FLAGS.
+function(bfar_library_code target)
+  target_compile_options(${target} PRIVATE ${BFAR_FUZZ_COVERAGE} ${BFAR_LIBRARY_FLAGS})
+endfunction()
+
 # bfar_library(<folder> [INTERNAL] SOURCES ... [PUBLIC_HEADERS ...] [DEPS ...]
 #              [PRIVATE_DEPS ...]):
 # the static library bfar_<folder>, exported as bfar::<folder>, built as C++20
@@ -58,7 +65,7 @@ function(bfar_library folder)
   target_link_libraries(${target} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   bfar_target_defaults(${target})
   bfar_unity_build(${target})
-  target_compile_options(${target} PRIVATE ${BFAR_FUZZ_COVERAGE} ${BFAR_LIBRARY_FLAGS})
+  bfar_library_code(${target})
   if(ARG_INTERNAL)
     return()
   endif()

@@ -27,7 +27,7 @@ target_include_directories(bfar_opencl_objects PRIVATE ${BFAR_INCLUDE_ROOT})
 target_include_directories(bfar_opencl_objects SYSTEM PRIVATE ${OpenCL_INCLUDE_DIRS})
 target_compile_definitions(bfar_opencl_objects PRIVATE CL_TARGET_OPENCL_VERSION=120)
 bfar_target_defaults(bfar_opencl_objects)
-target_compile_options(bfar_opencl_objects PRIVATE ${BFAR_FUZZ_COVERAGE} ${BFAR_LIBRARY_FLAGS})
+bfar_library_code(bfar_opencl_objects)
 target_sources(bfar_detector PRIVATE $<TARGET_OBJECTS:bfar_opencl_objects>)
 target_link_libraries(bfar_detector PUBLIC OpenCL::OpenCL)
 # Public: apps and tests show and check the OpenCL parts only when built.

@@ -7,7 +7,6 @@
 #include <sys/wait.h>
 
 #include <cstdint>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -23,8 +22,6 @@
 #include "bfar/io/sequence.hpp"
 #include "bfar/core/error.hpp"
 #include "bfar/odometry/config.hpp"
-#include "bfar/sim/sequence_writer.hpp"
-#include "bfar/sim/simulator.hpp"
 
 namespace bfar::eval::test {
 
