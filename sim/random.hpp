@@ -12,6 +12,14 @@
 // - Xoshiro256pp (Blackman, Vigna 2018, "xoshiro256++") is the generator of
 //   the hot loops: a few ALU operations per 64 bits, all bits usable.
 //
+// One draw per operand: C++ leaves the order in which a call's arguments
+// (and most operators' operands) are evaluated unspecified, and GCC and clang
+// differ, so `f(rng.uniform(), rng.uniform())` builds a different world under
+// each compiler. Draws that feed one expression are named locals, in
+// declarators or statements of their own (those are sequenced); where the
+// scenes needed this, the locals keep the order the GCC build drew in, so
+// the sequences GCC wrote before are unchanged.
+//
 // Header-only, no allocation, no global state; a generator object must not
 // be shared between threads without synchronization (each stream is cheap
 // to create, so create one per task instead).

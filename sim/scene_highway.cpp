@@ -25,7 +25,8 @@ Route highway_route(Xoshiro256pp& rng, double length) {
   route.add_line(rng.uniform(150.0, 400.0));
   while (route.length() < length) {
     const double radius = rng.uniform(700.0, 2500.0);
-    const double angle = rng.uniform(3.0, 15.0) * kPi / 180.0 * (rng.bernoulli(0.5) ? 1.0 : -1.0);
+    const double magnitude = rng.uniform(3.0, 15.0) * kPi / 180.0;
+    const double angle = rng.bernoulli(0.5) ? magnitude : -magnitude;
     route.add_smooth_turn(angle, radius, kTransitionPerRadius * radius);
     route.add_line(rng.uniform(200.0, 700.0));
   }
@@ -102,8 +103,8 @@ Trajectory build_highway(const SceneRequest& request, World& world) {
     if (rng.bernoulli(0.6))
       parts::add_tree(world, rng, p.x, p.y, rng.uniform(1.5, 3.5));
     else {
-      const io::Pose2 q =
-          route.offset_pose_at(s + rng.uniform(4.0, 12.0), lateral + rng.uniform(-1.0, 1.0));
+      const double dl = rng.uniform(-1.0, 1.0), ds = rng.uniform(4.0, 12.0);
+      const io::Pose2 q = route.offset_pose_at(s + ds, lateral + dl);
       parts::add_hedge(world, rng, p.x, p.y, q.x, q.y, rng.uniform(1.0, 2.5));
     }
   }

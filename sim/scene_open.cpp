@@ -20,7 +20,8 @@ Route open_route(Xoshiro256pp& rng, double length) {
   route.add_line(rng.uniform(80.0, 250.0));
   while (route.length() < length) {
     const double radius = rng.uniform(120.0, 450.0);
-    const double angle = rng.uniform(10.0, 50.0) * kPi / 180.0 * (rng.bernoulli(0.5) ? 1.0 : -1.0);
+    const double magnitude = rng.uniform(10.0, 50.0) * kPi / 180.0;
+    const double angle = rng.bernoulli(0.5) ? magnitude : -magnitude;
     route.add_smooth_turn(angle, radius, kTransitionPerRadius * radius);
     route.add_line(rng.uniform(100.0, 350.0));
   }
@@ -61,15 +62,17 @@ Trajectory build_open(const SceneRequest& request, World& world) {
       const int n = static_cast<int>(len / 9.0);
       for (int i = 0; i <= n; ++i) {
         const double f = n > 0 ? static_cast<double>(i) / n : 0.0;
-        parts::add_tree(world, rng, a.x + f * (b.x - a.x) + rng.uniform(-1.0, 1.0),
-                        a.y + f * (b.y - a.y) + rng.uniform(-1.0, 1.0), rng.uniform(2.0, 3.5));
+        const double radius = rng.uniform(2.0, 3.5), dy = rng.uniform(-1.0, 1.0),
+                     dx = rng.uniform(-1.0, 1.0);
+        parts::add_tree(world, rng, a.x + f * (b.x - a.x) + dx, a.y + f * (b.y - a.y) + dy, radius);
       }
     }
   }
 
   // Isolated trees.
   for (double s = s_lo; s < s_hi; s += rng.uniform(15.0, 50.0)) {
-    const double lateral = (rng.bernoulli(0.5) ? 1.0 : -1.0) * rng.uniform(7.0, 120.0);
+    const double side = rng.bernoulli(0.5) ? 1.0 : -1.0;
+    const double lateral = side * rng.uniform(7.0, 120.0);
     const io::Pose2 p = route.offset_pose_at(s, lateral);
     parts::add_tree(world, rng, p.x, p.y, rng.uniform(2.0, 4.0));
   }
@@ -95,9 +98,10 @@ Trajectory build_open(const SceneRequest& request, World& world) {
     const io::Pose2 base = route.offset_pose_at(s, side * rng.uniform(45.0, 140.0));
     for (int n = rng.integer(1, 3); n > 0; --n) {
       const double yaw = base.yaw + rng.uniform(-0.3, 0.3);
-      parts::add_box(world, rng, base.x + rng.uniform(-25.0, 25.0),
-                     base.y + rng.uniform(-25.0, 25.0), yaw, rng.uniform(10.0, 30.0),
-                     rng.uniform(8.0, 15.0), parts::corrugated_metal(), SegmentKind::wall, true);
+      const double depth = rng.uniform(8.0, 15.0), length = rng.uniform(10.0, 30.0),
+                   dy = rng.uniform(-25.0, 25.0), dx = rng.uniform(-25.0, 25.0);
+      parts::add_box(world, rng, base.x + dx, base.y + dy, yaw, length, depth,
+                     parts::corrugated_metal(), SegmentKind::wall, true);
     }
   }
 

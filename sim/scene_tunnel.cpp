@@ -26,7 +26,8 @@ Route tunnel_route(Xoshiro256pp& rng, double length) {
   route.add_line(rng.uniform(150.0, 400.0));
   while (route.length() < length) {
     const double radius = rng.uniform(800.0, 2500.0);
-    const double angle = rng.uniform(2.0, 8.0) * kPi / 180.0 * (rng.bernoulli(0.5) ? 1.0 : -1.0);
+    const double magnitude = rng.uniform(2.0, 8.0) * kPi / 180.0;
+    const double angle = rng.bernoulli(0.5) ? magnitude : -magnitude;
     route.add_smooth_turn(angle, radius, kTransitionPerRadius * radius);
     route.add_line(rng.uniform(150.0, 500.0));
   }

@@ -132,9 +132,10 @@ void furnish_street_side(World& w, Xoshiro256pp& rng, const Side& s, bool trees,
   if (parking)
     for (double t = 9.0; t + 9.0 < len; t += 6.0) {
       if (!rng.bernoulli(0.55)) continue;
-      at(t + rng.uniform(-0.4, 0.4), 4.5 + rng.uniform(-0.15, 0.15), x, y);
-      parts::add_parked_car(w, rng, x, y,
-                            yaw + (rng.bernoulli(0.5) ? kPi : 0.0) + rng.normal(0.0, 0.03));
+      const double dl = rng.uniform(-0.15, 0.15), dt = rng.uniform(-0.4, 0.4);
+      at(t + dt, 4.5 + dl, x, y);
+      const double facing = yaw + (rng.bernoulli(0.5) ? kPi : 0.0);
+      parts::add_parked_car(w, rng, x, y, facing + rng.normal(0.0, 0.03));
     }
   const double light_step = rng.uniform(26.0, 34.0);
   for (double t = rng.uniform(2.0, light_step); t < len; t += light_step) {
@@ -150,10 +151,12 @@ void furnish_street_side(World& w, Xoshiro256pp& rng, const Side& s, bool trees,
   }
   for (int n = rng.integer(1, 3); n > 0; --n) {
     at(rng.uniform(0.0, len), 5.9, x, y);
-    parts::add_sign(w, rng, x, y, yaw + (rng.bernoulli(0.5) ? 0.0 : kPi), rng.uniform(0.5, 0.9));
+    const double height = rng.uniform(0.5, 0.9);
+    parts::add_sign(w, rng, x, y, yaw + (rng.bernoulli(0.5) ? 0.0 : kPi), height);
   }
   for (int n = rng.integer(0, 4); n > 0; --n) {
-    at(rng.uniform(0.0, len), rng.uniform(5.7, s.half - 0.5), x, y);
+    const double lateral = rng.uniform(5.7, s.half - 0.5);
+    at(rng.uniform(0.0, len), lateral, x, y);
     parts::add_pole(w, rng, x, y, rng.uniform(-3.0, 4.0), false);
   }
   if (rng.bernoulli(0.08)) {
@@ -224,9 +227,11 @@ void fill_block(World& w, Xoshiro256pp& rng, double x0, double y0, double x1, do
     // A small park: trees and hedges.
     parts::add_hedge(w, rng, x0, y0 + 0.5, x1, y0 + 0.5, 0.8);
     parts::add_hedge(w, rng, x0, y1 - 0.5, x1, y1 - 0.5, 0.8);
-    for (int n = static_cast<int>(width * height / 250.0); n > 0; --n)
-      parts::add_tree(w, rng, rng.uniform(x0 + 3, x1 - 3), rng.uniform(y0 + 3, y1 - 3),
-                      rng.uniform(2.0, 4.0));
+    for (int n = static_cast<int>(width * height / 250.0); n > 0; --n) {
+      const double radius = rng.uniform(2.0, 4.0), y = rng.uniform(y0 + 3, y1 - 3),
+                   x = rng.uniform(x0 + 3, x1 - 3);
+      parts::add_tree(w, rng, x, y, radius);
+    }
     return;
   }
   const double ds = rng.uniform(10.0, std::min(24.0, 0.45 * height));

@@ -97,7 +97,8 @@ TEST(Costs, PointToDistributionUsesTheUpperFactorOfTheInformation) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u01(-1.0, 1.0);
   for (int trial = 0; trial < 50; ++trial) {
-    const Eigen::Vector2d d(u01(rng), u01(rng));
+    const double dx = u01(rng), dy = u01(rng);  // two statements: argument order is unspecified
+    const Eigen::Vector2d d(dx, dy);
     const Eigen::Vector2d p = target.mean + d;  // identity pose: R p + t - q = d
     double r[2];
     PointToDistributionCost(p, target.mean, u).Evaluate(blocks, r, nullptr);

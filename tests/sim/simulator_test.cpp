@@ -20,6 +20,7 @@
 #include "bfar/sim/random.hpp"
 #include "bfar/sim/sequence_writer.hpp"
 #include "sim_test_support.hpp"
+#include "../simulated_sequences.hpp"
 #include "../test_units.hpp"
 
 namespace bfar::sim {
@@ -61,6 +62,26 @@ TEST(Simulator, SameSeedSameBytesDifferentSeedDifferentScans) {
     EXPECT_GT(differ, sa[i].data.size() / 2) << "frame " << i;
   }
   EXPECT_NE(a.stamp_us(0), c.stamp_us(0));  // the epoch offset depends on the seed
+}
+
+// A seed's world is a property of the simulator, not of the compiler: the
+// Release lane (GCC) and the sanitizer lane (clang) must both write these
+// bytes, which is also what lets them share the suites' cached sequences
+// (simulated_sequences.hpp). A draw whose order C++ leaves unspecified
+// (sim/random.hpp) fails one lane here. A deliberate change of the
+// simulator changes every key: record the new ones from this test's output.
+TEST(Simulator, EachScenarioGivesTheRecordedBytesWhateverTheCompiler) {
+  const std::pair<Scenario, const char*> expected[] = {
+      {Scenario::urban, "9b218a251e6c7a32"},
+      {Scenario::highway, "83e9bdac2db9768a"},
+      {Scenario::open, "0082065d17ec0109"},
+      {Scenario::tunnel, "602614b01ac6e402"},
+  };
+  for (const auto& [scenario, key] : expected) {
+    const Simulator sim(config_of(scenario, 5, 3));
+    EXPECT_EQ(bfar::test::simulator_version_key(sim), key)
+        << scenario_name(scenario) << ": the simulator's output changed";
+  }
 }
 
 TEST(Simulator, ScanDependsOnlyOnItsIndexNotOnRenderOrder) {
@@ -361,9 +382,10 @@ TEST(Simulator, ScansAndGroundTruthDescribeOneWorld) {
   // up to 1.9 m off within a sweep), they miss.
   std::vector<Scatterer> poles;
   Xoshiro256pp rng(77);
-  for (int k = 0; k < 40; ++k)
-    poles.push_back(pole(rng.uniform(-30.0, 80.0),
-                         (rng.bernoulli(0.5) ? 1 : -1) * rng.uniform(6.0, 40.0), 18.0f));
+  for (int k = 0; k < 40; ++k) {
+    const double x = rng.uniform(-30.0, 80.0), side = rng.bernoulli(0.5) ? 1.0 : -1.0;
+    poles.push_back(pole(x, side * rng.uniform(6.0, 40.0), 18.0f));
+  }
   SimulatorConfig c;
   c.frames = 5;
   c.radar = quiet_radar();
