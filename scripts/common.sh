@@ -36,12 +36,15 @@ bfar_install_packages() {
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 
-# Extra arguments go to the CMake configure step.
+# The suites' own code is built at -O0 (BFAR_TEST_FLAGS, tests/CMakeLists.txt):
+# their run time is the libraries', which stay at -O3; those whose own loops
+# do the work are marked OPTIMIZED there and built at -O1. Extra arguments go
+# to the CMake configure step.
 bfar_build() {
   local werror=OFF
   [ "${CI:-}" = "true" ] && werror=ON
   cmake -S "$BFAR_ROOT" -B "$BFAR_BUILD" -DCMAKE_BUILD_TYPE=Release -DBFAR_WERROR=$werror \
-    -DBFAR_BUILD_TESTS=ON "$@" >/dev/null
+    -DBFAR_BUILD_TESTS=ON -DBFAR_TEST_FLAGS=-O0 -DBFAR_OPTIMIZED_TEST_FLAGS=-O1 "$@" >/dev/null
   cmake --build "$BFAR_BUILD" --parallel "$(nproc)"
 }
 
@@ -82,7 +85,7 @@ bfar_python_install() {
 # uninstrumented python3 cannot load an ASan-built module without
 # LD_PRELOADing the runtime, and the interpreter's own allocations would
 # drown LeakSanitizer; pytest runs in the Release lane). The suites are
-# built at -O1, the libraries at -O2 (BFAR_LIBRARY_FLAGS: where the suites
+# built at -O0 (BFAR_TEST_FLAGS; those marked OPTIMIZED at -O1), the libraries at -O2 (BFAR_LIBRARY_FLAGS: where the suites
 # spend their run time, loops vectorised), the CLI's own code at -O0
 # (BFAR_CLI_FLAGS: CLI11's templates; its work is the libraries'). Debug information
 # is line tables only (what the sanitizers' stack traces print; full -g
@@ -97,7 +100,7 @@ bfar_sanitizer_build() {
     launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
   cmake -S "$BFAR_ROOT" -B "$BFAR_SAN_BUILD" -DCMAKE_CXX_COMPILER=clang++ \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
-    -DBFAR_LIBRARY_FLAGS=-O2 -DBFAR_CLI_FLAGS=-O0 -DCMAKE_EXE_LINKER_FLAGS=-fuse-ld=lld \
+    -DBFAR_LIBRARY_FLAGS=-O2 -DBFAR_CLI_FLAGS=-O0 -DBFAR_TEST_FLAGS=-O0 -DCMAKE_EXE_LINKER_FLAGS=-fuse-ld=lld \
     -DBFAR_WERROR=$werror -DBFAR_BUILD_TESTS=ON -DBFAR_BUILD_FUZZ=ON -DBFAR_BUILD_BENCH=OFF \
     -DBFAR_BUILD_PYTHON=OFF -DBFAR_FUZZ_SECONDS="${BFAR_FUZZ_SECONDS:-15}" "${launcher[@]}" "$@" \
     >/dev/null

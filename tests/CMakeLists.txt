@@ -1,14 +1,33 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# bfar_test(<name> SOURCES ... DEPS ...): one GoogleTest binary, registered
-# test by test with ctest.
+# How the suites' own code is optimised (the libraries are never affected).
+# Most suites spend their run time in the libraries, or in the bfar process
+# they start, and their compile time in GoogleTest's macros: scripts/common.sh
+# builds them at -O0 (BFAR_TEST_FLAGS). The suites marked OPTIMIZED, whose
+# own loops over scans do the work (synthetic scans, Monte Carlo,
+# cell-by-cell comparisons), get BFAR_OPTIMIZED_TEST_FLAGS instead (-O1 in
+# both lanes). Measured on 2 cores with every suite at -O0: compile time
+# 682 -> 311 CPU-s in Release (from -O3) and 707 -> 348 sanitized (from -O1);
+# run time +0 s in Release and +113 s sanitized for the unmarked suites, but
+# +68 s and +535 s for the marked ones (sanitized: SyntheticSequence 36 ->
+# 134 s, BackendParity 21 -> 165 s, MonteCarlo 42 -> 95 s).
+set(BFAR_TEST_FLAGS "" CACHE STRING "Extra compile flags of the test suites not marked OPTIMIZED")
+set(BFAR_OPTIMIZED_TEST_FLAGS "" CACHE STRING "Extra compile flags of the suites marked OPTIMIZED")
+
+# bfar_test(<name> [OPTIMIZED] SOURCES ... DEPS ...): one GoogleTest binary,
+# registered test by test with ctest.
 function(bfar_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "OPTIMIZED" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest_main)
   bfar_target_defaults(${name})
   bfar_unity_build(${name})
+  if(ARG_OPTIMIZED)
+    target_compile_options(${name} PRIVATE ${BFAR_OPTIMIZED_TEST_FLAGS})
+  else()
+    target_compile_options(${name} PRIVATE ${BFAR_TEST_FLAGS})
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
                        PROPERTIES ENVIRONMENT "BFAR_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
 endfunction()
@@ -16,10 +35,10 @@ endfunction()
 bfar_test(core_tests
   SOURCES core/config_test.cpp core/window_test.cpp core/domain_test.cpp
   DEPS bfar::core)
-bfar_test(threshold_math_tests
+bfar_test(threshold_math_tests OPTIMIZED
   SOURCES core/threshold_math_test.cpp core/monte_carlo_test.cpp
   DEPS bfar::detector)
-bfar_test(detector_tests
+bfar_test(detector_tests OPTIMIZED
   SOURCES detector/estimator_test.cpp detector/kstrongest_test.cpp detector/registry_test.cpp
           detector/backend_parity_test.cpp detector/batch_test.cpp
   DEPS bfar::detector)
@@ -70,7 +89,11 @@ foreach(mode find_package add_subdirectory)
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_${mode}
                    -DCXX_COMPILER=${CMAKE_CXX_COMPILER} -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
-  set_tests_properties(consumer_${mode} PROPERTIES TIMEOUT 900 LABELS consumer)
+  # COST: ctest starts the costliest tests first when it has no timings of
+  # its own (a fresh clone), so these two (20 and 50 s on 2 cores, mostly
+  # one configure and build each) overlap the suites instead of running
+  # last, alone.
+  set_tests_properties(consumer_${mode} PROPERTIES TIMEOUT 900 LABELS consumer COST 1000)
 endforeach()
 
 # The benchmark's naive peer detects what the library detects.

@@ -1,6 +1,6 @@
 # bfar::odometry tests: unit tests of each stage, then the pipeline on
 # synthetic scans rendered by tests/odometry/synthetic_radar.hpp.
-bfar_test(odometry_tests
+bfar_test(odometry_tests OPTIMIZED
   SOURCES odometry/config_test.cpp odometry/se2_test.cpp odometry/spatial_hash_test.cpp
           odometry/costs_test.cpp odometry/surface_points_test.cpp
           odometry/features_test.cpp odometry/motion_compensation_test.cpp
