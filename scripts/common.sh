@@ -136,7 +136,9 @@ bfar_sanitizer_mpi_env() {
 BFAR_SAN_EXCLUDE='^consumer_'
 
 bfar_sanitizer_lane() {
+  local built=$SECONDS
   bfar_sanitizer_build
+  echo "Sanitizer lane: built in $((SECONDS - built)) s"
   bfar_sanitizer_env
   (
     cd "$BFAR_SAN_BUILD"
