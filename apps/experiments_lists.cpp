@@ -25,6 +25,8 @@ std::vector<double> parse_number_list(std::string_view text, const std::string& 
     double v = 0.0;
     const char* first = item.data();
     if (*first == '+') ++first;  // from_chars takes no leading '+'
+    if (first != item.data() && first != item.data() + item.size() && *first == '-')
+      first = item.data();  // "+-5": not a number, rather than -5
     const auto r = std::from_chars(first, item.data() + item.size(), v);
     if (r.ec != std::errc() || r.ptr != item.data() + item.size() || !std::isfinite(v))
       throw ConfigError(option, std::string(text),

@@ -93,6 +93,9 @@ std::optional<std::int64_t> seconds_to_us(std::string_view token) {
     negative = rest.front() == '-';
     rest.remove_prefix(1);
   }
+  // One sign at most: from_chars below would take a second '-' ("+-5"), and
+  // a negative `seconds` escapes the overflow check (found by fuzz_trajectory).
+  if (!rest.empty() && (rest.front() == '-' || rest.front() == '+')) return std::nullopt;
   const std::size_t dot = rest.find('.');
   const std::string_view whole = rest.substr(0, dot);
   const std::string_view fraction = dot == rest.npos ? std::string_view() : rest.substr(dot + 1);
@@ -120,6 +123,9 @@ std::int64_t parse_integer_us(std::string_view token, std::size_t line, const st
   std::int64_t value = 0;
   const char* first = token.data();
   if (!token.empty() && token.front() == '+') ++first;
+  // "+-5" is not a number: from_chars would read the '-' after the '+'.
+  if (first != token.data() && first != token.data() + token.size() && *first == '-')
+    first = token.data();
   const auto [ptr, ec] = std::from_chars(first, token.data() + token.size(), value);
   if (ec != std::errc() || ptr != token.data() + token.size())
     throw IoError(name, at_line(line) + "timestamp '" + std::string(token) +

@@ -37,7 +37,10 @@ void split_commas(std::string_view line, std::vector<std::string_view>& fields) 
 
 template <class T>
 bool parse(std::string_view text, T& value) noexcept {
-  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  if (!text.empty() && text.front() == '+') {
+    text.remove_prefix(1);
+    if (!text.empty() && text.front() == '-') return false;  // "+-5": from_chars takes the '-'
+  }
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
   if constexpr (std::is_floating_point_v<T>)
     if (ec == std::errc() && !std::isfinite(value)) return false;

@@ -154,6 +154,7 @@ TEST_F(GridCli, BadGridsGiveOneLineNamingTheOption) {
   expect_error("--a 1", "--b", "empty");
   expect_error("--a 1,-0.5 --b 20", "--a = -0.5", ">= 0");
   expect_error("--a 1,x --b 20", "--a", "'x' is not a finite number");
+  expect_error("--a 1,+-1 --b 20", "--a", "'+-1' is not a finite number");
   expect_error("--a 1,,2 --b 20", "--a", "empty item");
   expect_error("--a 1 --b 20,20", "--b = 20", "twice");
   expect_error("--a 1 --pfa-ub 1e-3 --b 20", "--a", "not both");

@@ -170,6 +170,13 @@ TEST_F(TrajectoryFiles, MalformedFilesNameTheLine) {
   fails("1.0 0 0 0 0 0 0 0\n", TrajectoryFormat::tum, {"line 1: the quaternion is zero"});
   fails("1.5 1 0 0 0 0 1 0 0 0 0 1 0\n", TrajectoryFormat::boreas,
         {"line 1: timestamp '1.5' is not an integer number of microseconds"});
+  // Two signs (found by fuzz_trajectory: "+-54713104646606586" overflowed the
+  // conversion to microseconds, UB that UBSan reported).
+  fails("+-54713104646606586 0 0 0 0 0 0 1\n", TrajectoryFormat::tum,
+        {"line 1: timestamp '+-54713104646606586' is not a finite number of seconds"});
+  fails("-+1.5 0 0 0 0 0 0 1\n", TrajectoryFormat::tum, {"line 1: timestamp '-+1.5'"});
+  fails("+-15 1 0 0 0 0 1 0 0 0 0 1 0\n", TrajectoryFormat::boreas,
+        {"line 1: timestamp '+-15' is not an integer number of microseconds"});
   expect_io_error([&] { read_trajectory(file("missing.txt"), TrajectoryFormat::kitti); },
                   file("missing.txt"), {"does not exist"});
   write_raw(file("seven.txt"), "1 2 3 4 5 6 7\n");

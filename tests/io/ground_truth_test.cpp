@@ -103,6 +103,11 @@ TEST_F(GroundTruthTest, OxfordMalformedFilesNameTheLine) {
   test::write_text(file("bad.csv"), csv);
   test::expect_io_error([&] { read_oxford_odometry(file("bad.csv"), stamps); }, file("bad.csv"),
                         {"line 3", "x 'abc' is not a finite number"});
+  // Two signs are not a number ("+-2" was read as -2).
+  csv = std::string(test::kOxfordGtHeader) + "1,2,+-2,0,0,0,0,0,1250000,1000000\n";
+  test::write_text(file("signs.csv"), csv);
+  test::expect_io_error([&] { read_oxford_odometry(file("signs.csv"), stamps); }, file("signs.csv"),
+                        {"line 2", "x '+-2' is not a finite number"});
   test::write_text(file("short.csv"), std::string(test::kOxfordGtHeader) + "1,2,3\n");
   test::expect_io_error([&] { read_oxford_odometry(file("short.csv"), stamps); }, file("short.csv"),
                         {"line 2", "has 3 fields"});
