@@ -78,18 +78,19 @@ bfar_python_install() {
 }
 
 # The sanitizer lane (docs/architecture.md, "Sanitizers and fuzzing"): a
-# second build folder, clang with ASan + UBSan (reports fatal) and libFuzzer
-# coverage on every target, -O1, so the same objects serve the C++ suites and
-# the fuzz targets. Built only as far as the tests need: no benchmark suites
-# (bfar_benchmarks: timings, no assertions), no Python extension (an
-# uninstrumented python3 cannot load an ASan-built module without
-# LD_PRELOADing the runtime, and the interpreter's own allocations would
-# drown LeakSanitizer; pytest runs in the Release lane). The suites are
-# built at -O0 (BFAR_TEST_FLAGS; those marked OPTIMIZED at -O1), the libraries at -O2 (BFAR_LIBRARY_FLAGS: where the suites
-# spend their run time, loops vectorised), the CLI's own code at -O0
-# (BFAR_CLI_FLAGS: CLI11's templates; its work is the libraries'). Debug information
-# is line tables only (what the sanitizers' stack traces print; full -g
-# costs a quarter more compile time), linked with lld. ccache is used when
+# second build folder, clang with ASan + UBSan (reports fatal) on every
+# target and libFuzzer's coverage on the libraries, so the same objects serve
+# the C++ suites and the fuzz targets. Built only as far as the tests need:
+# no benchmark suites (bfar_benchmarks: timings, no assertions), no Python
+# extension (an uninstrumented python3 cannot load an ASan-built module
+# without LD_PRELOADing the runtime, and the interpreter's own allocations
+# would drown LeakSanitizer; pytest runs in the Release lane). The suites
+# are built at -O0 (BFAR_TEST_FLAGS; those marked OPTIMIZED at -O1), the
+# libraries at -O2 (BFAR_LIBRARY_FLAGS: where the suites spend their run
+# time, loops vectorised), the CLI's own code at -O0 (BFAR_CLI_FLAGS:
+# CLI11's templates; its work is the libraries'). Debug information is line
+# tables only (what the sanitizers' stack traces print; full -g costs a
+# quarter more compile time), linked with lld. ccache is used when
 # installed.
 BFAR_SAN_BUILD=${BFAR_SAN_BUILD:-$BFAR_ROOT/build-san}
 
