@@ -29,7 +29,6 @@ namespace fs = std::filesystem;
 
 inline constexpr std::size_t kGridTestFrames = 16;
 
-using ::bfar::test::simulator_version_key;
 using ::bfar::test::test_root;
 
 /// An urban sequence of kGridTestFrames scans for `seed`, named
