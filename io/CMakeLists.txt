@@ -9,6 +9,7 @@ bfar_library(io SOURCES
   ground_truth.cpp
   npy.cpp
   oxford_png.cpp
+  png_decoder.cpp
   png_encode.cpp
   png_gray.cpp
   read_ahead.cpp

@@ -2,19 +2,17 @@
 
 #include <png.h>
 
-#include <algorithm>
-#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <numbers>
-#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "bfar/io/atomic_file.hpp"
+#include "bfar/io/png_decoder.hpp"
 #include "bfar/io/png_encode.hpp"
 #include "bfar/io/png_limits.hpp"
 #include "bfar/io/reader_text.hpp"
@@ -27,18 +25,9 @@ using detail::load_le;
 
 namespace fs = std::filesystem;
 
-// Signature (8), IHDR length and type (8), width and height (8), bit depth.
-constexpr std::size_t kIhdrBitDepthOffset = 24;
-// Enough for the chunks that precede the image data in any ordinary file.
-constexpr std::size_t kPngHeadBytes = std::size_t{64} * 1024;
 // Refuse absurd sizes from a corrupt header before allocating: a real scan is
 // 400 x 3779 bytes, this is over a thousand times more.
 constexpr std::uint64_t kMaxImageBytes = std::uint64_t{1} << 31;
-// A gAMA chunk stores the file gamma times 100000; sRGB's 1/2.2 is 45455.
-// libpng 1.6 leaves 8-bit samples alone only when the file gamma is within 5 %
-// of sRGB's (measured); accepting 2 % keeps a margin.
-constexpr std::uint32_t kSrgbGamma = 45455;
-constexpr std::uint32_t kGammaTolerance = kSrgbGamma / 50;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr std::uint8_t kValidFlag = 255;
 
@@ -54,39 +43,8 @@ void check_options(const OxfordReadOptions& options) {
     throw ConfigError("range_offset_m", number_text(options.range_offset_m), "must be finite");
 }
 
-std::uint32_t load_be32(const std::uint8_t* bytes) {
-  return (std::uint32_t{bytes[0]} << 24) | (std::uint32_t{bytes[1]} << 16) |
-         (std::uint32_t{bytes[2]} << 8) | std::uint32_t{bytes[3]};
-}
-
-// What the simplified API hides but would silently change the bytes: a bit
-// depth below 8 (it expands 1/2/4-bit samples to 0..255) and a gAMA chunk far
-// from sRGB (it gamma-corrects). Both are read from the chunks before IDAT.
-struct PngHeadFacts {
-  int bit_depth = 0;                     ///< 0 when the head is too short (libpng reports it)
-  std::optional<std::uint32_t> gamma;  ///< the gAMA value, if there is one
-};
-
-PngHeadFacts inspect_head(std::span<const std::uint8_t> head) {
-  PngHeadFacts facts;
-  if (head.size() > kIhdrBitDepthOffset && std::memcmp(head.data() + 12, "IHDR", 4) == 0)
-    facts.bit_depth = head[kIhdrBitDepthOffset];
-  // Each chunk: 4-byte big-endian length, 4-byte type, data, 4-byte CRC.
-  std::size_t pos = kPngSignature.size();
-  while (pos + 8 <= head.size()) {
-    const std::size_t length = load_be32(head.data() + pos);
-    const std::uint8_t* type = head.data() + pos + 4;
-    if (std::memcmp(type, "IDAT", 4) == 0 || std::memcmp(type, "IEND", 4) == 0) break;
-    if (std::memcmp(type, "gAMA", 4) == 0 && length == 4 && pos + 12 <= head.size())
-      facts.gamma = load_be32(head.data() + pos + 8);
-    pos += 12 + length;
-  }
-  return facts;
-}
-
 // "16-bit grayscale", "8-bit RGB", "8-bit palette-colour RGBA", ...
 std::string describe_format(png_uint_32 format, int bit_depth) {
-  if (bit_depth == 0) bit_depth = (format & PNG_FORMAT_FLAG_LINEAR) != 0 ? 16 : 8;
   std::string kind;
   if ((format & PNG_FORMAT_FLAG_COLOR) != 0)
     kind = (format & PNG_FORMAT_FLAG_ALPHA) != 0 ? "RGBA" : "RGB";
@@ -96,50 +54,14 @@ std::string describe_format(png_uint_32 format, int bit_depth) {
   return std::to_string(bit_depth) + "-bit " + kind;
 }
 
-// Owns a png_image between begin_read and finish_read: png_image_free is a
-// no-op once libpng has released it (after finish_read or an error).
-class PngReader {
- public:
-  PngReader(std::span<const std::uint8_t> bytes, const std::string& path) : path_(path) {
-    image_.version = PNG_IMAGE_VERSION;
-    if (png_image_begin_read_from_memory(&image_, bytes.data(), bytes.size()) == 0)
-      fail_decoding();
-  }
-  ~PngReader() { png_image_free(&image_); }
-  PngReader(const PngReader&) = delete;
-  PngReader& operator=(const PngReader&) = delete;
-
-  const png_image& image() const noexcept { return image_; }
-
-  /// Decodes into 8-bit gray, one byte per pixel, rows packed.
-  std::vector<std::uint8_t> read_gray8() {
-    image_.format = PNG_FORMAT_GRAY;
-    // Not PNG_IMAGE_SIZE, whose arithmetic is 32-bit.
-    std::vector<std::uint8_t> pixels(static_cast<std::size_t>(image_.width) * image_.height);
-    if (png_image_finish_read(&image_, nullptr, pixels.data(), 0, nullptr) == 0) fail_decoding();
-    return pixels;
-  }
-
- private:
-  [[noreturn]] void fail_decoding() const {
-    fail(path_, std::string("cannot decode PNG (truncated or corrupt): ") + image_.message);
-  }
-
-  png_image image_{};
-  const std::string& path_;
-};
-
-void check_pixel_format(const std::string& path, const png_image& image, const PngHeadFacts& facts) {
-  const bool gray8 =
-      image.format == PNG_FORMAT_GRAY && (facts.bit_depth == 0 || facts.bit_depth == 8);
-  if (!gray8)
+// What the simplified API hides but would silently change the bytes: a bit
+// depth below 8 (it expands 1/2/4-bit samples to 0..255) and a gAMA chunk far
+// from sRGB (it gamma-corrects).
+void check_pixel_format(const std::string& path, const png_image& image, const PngChunkFacts& facts) {
+  if (image.format != PNG_FORMAT_GRAY || facts.bit_depth != 8)
     fail(path, "is " + describe_format(image.format, facts.bit_depth) +
                    ", expected 8-bit grayscale (an Oxford radar scan)");
-  if (facts.gamma && (*facts.gamma + kGammaTolerance < kSrgbGamma ||
-                      *facts.gamma > kSrgbGamma + kGammaTolerance))
-    fail(path, "has gAMA " + number_text(*facts.gamma / 100000.0) +
-                   ": only PNGs without gAMA or with sRGB's 0.45455 are read, as libpng "
-                   "gamma-corrects other gammas and the radar bytes must stay unchanged");
+  check_gamma_keeps_bytes(facts, path);
 }
 
 void check_size(const std::string& path, const png_image& image, const OxfordReadOptions& options) {
@@ -252,17 +174,10 @@ ScanU8 read_oxford_png(const fs::path& path, const OxfordReadOptions& options) {
 ScanU8 decode_oxford_png(std::span<const std::uint8_t> bytes, const std::string& path,
                          const OxfordReadOptions& options) {
   check_options(options);
-  // Check the signature ourselves: libpng's message for a non-PNG file is
-  // cryptic, and an empty file deserves its own.
-  if (bytes.empty()) fail(path, "file is empty");
-  if (bytes.size() < kPngSignature.size() ||
-      std::memcmp(bytes.data(), kPngSignature.data(), kPngSignature.size()) != 0)
-    fail(path, "not a PNG file (no PNG signature)");
-  const std::span<const std::uint8_t> head = bytes.first(std::min(bytes.size(), kPngHeadBytes));
-
-  PngReader reader(bytes, path);
+  const PngChunkFacts facts = inspect_png_chunks(bytes, path);
+  PngDecoder reader(bytes, path);
   const png_image& image = reader.image();
-  check_pixel_format(path, image, inspect_head(head));
+  check_pixel_format(path, image, facts);
   check_size(path, image, options);
   const std::size_t width = image.width, height = image.height;
   check_fits_in_file(width, height, bytes.size(), path);

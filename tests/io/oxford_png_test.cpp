@@ -3,6 +3,8 @@
 // bad file giving an IoError that names the file and the problem.
 #include "bfar/io/oxford_png.hpp"
 
+#include "bfar/io/png_gray.hpp"
+
 #include <gtest/gtest.h>
 #include <png.h>
 
@@ -249,6 +251,39 @@ TEST_F(OxfordPngTest, RejectsATruncatedPng) {
   write_raw(file("half.png"), full.substr(0, full.size() / 2));
   expect_io_error([&] { read_oxford_png(file("half.png")); }, file("half.png"),
                   {"cannot decode PNG (truncated or corrupt)"});
+}
+
+// libpng allocates a chunk's declared length before reading the chunk: 393
+// bytes declaring a 1.9 GB zTXt had it allocate 1.9 GB (fuzz_dataset_scan).
+// Both PNG readers refuse such a file, naming the chunk, before libpng runs.
+TEST_F(OxfordPngTest, BothPngReadersRefuseAChunkLongerThanTheFile) {
+  const std::vector<std::string> rows(2, std::string(20, '\x40'));
+  const std::string good = gray_png(20, rows, 8);
+  constexpr std::size_t kAfterIhdr = 8 + 25;  // the signature, then IHDR's 13 bytes framed
+  const std::string bomb =
+      good.substr(0, kAfterIhdr) + be32(0x71779898) + "zTXt" + good.substr(kAfterIhdr);
+  write_raw(file("bomb.png"), bomb);
+  const std::string left = "more than the " + std::to_string(bomb.size() - kAfterIhdr - 12) +
+                           " left in the file";
+  expect_io_error([&] { read_oxford_png(file("bomb.png")); }, file("bomb.png"),
+                  {"truncated or corrupt", "chunk zTXt at byte 33 declares 1903663256 bytes", left});
+  const std::vector<std::uint8_t> bytes(bomb.begin(), bomb.end());
+  expect_io_error([&] { decode_gray_png(bytes, "bomb.png"); }, "bomb.png",
+                  {"truncated or corrupt", "chunk zTXt at byte 33 declares 1903663256 bytes", left});
+
+  // A type that is not four letters is shown by its codes; IHDR must come first.
+  const std::string odd = good.substr(0, kAfterIhdr) + be32(1000) + std::string("\x01\xff" "AB", 4) +
+                          good.substr(kAfterIhdr);
+  write_raw(file("odd.png"), odd);
+  expect_io_error([&] { read_oxford_png(file("odd.png")); }, file("odd.png"),
+                  {"chunk 0x01ff4142 at byte 33 declares 1000 bytes"});
+  const std::string late = good.substr(0, 8) + chunk("tEXt", "a\0b") + good.substr(8);
+  write_raw(file("late.png"), late);
+  expect_io_error([&] { read_oxford_png(file("late.png")); }, file("late.png"), {"no IHDR chunk"});
+  const std::string cut = good.substr(0, good.size() - 5);  // inside IEND's 12 bytes
+  write_raw(file("cut.png"), cut);
+  expect_io_error([&] { read_oxford_png(file("cut.png")); }, file("cut.png"),
+                  {"the file ends 7 bytes into the chunk at byte"});
 }
 
 TEST_F(OxfordPngTest, RejectsCorruptImageData) {
