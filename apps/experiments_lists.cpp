@@ -1,9 +1,7 @@
 #include "bfar/apps/experiments_lists.hpp"
 
-#include <charconv>
-#include <cmath>
-
 #include "bfar/core/error.hpp"
+#include "bfar/core/number_text.hpp"
 
 namespace bfar::cli {
 
@@ -23,12 +21,7 @@ std::vector<double> parse_number_list(std::string_view text, const std::string& 
     if (item.empty())
       throw ConfigError(option, std::string(text), "has an empty item (values are comma-separated)");
     double v = 0.0;
-    const char* first = item.data();
-    if (*first == '+') ++first;  // from_chars takes no leading '+'
-    if (first != item.data() && first != item.data() + item.size() && *first == '-')
-      first = item.data();  // "+-5": not a number, rather than -5
-    const auto r = std::from_chars(first, item.data() + item.size(), v);
-    if (r.ec != std::errc() || r.ptr != item.data() + item.size() || !std::isfinite(v))
+    if (!number_from_text(item, v))
       throw ConfigError(option, std::string(text),
                         "'" + std::string(item) + "' is not a finite number");
     values.push_back(v);

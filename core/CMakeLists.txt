@@ -1,6 +1,7 @@
 # bfar::core: what every other layer stands on: errors, scan views, the
 # detector configuration and its exact threshold math, detections, the Kernel
 # and Backend interfaces the backends implement, and the thread-count rule.
+# number_text.hpp (one text token as a number, for every text reader),
 # reference_rows.hpp (the scalar oracle's row arithmetic, shared by every
 # backend) and estimator_tables.hpp (the per-window-size estimators and uint8
 # lookup tables every backend builds) are internal and not installed.

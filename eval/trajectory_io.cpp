@@ -11,6 +11,7 @@
 #include "bfar/eval/se2_conversions.hpp"
 #include "bfar/io/atomic_file.hpp"
 #include "bfar/core/error.hpp"
+#include "bfar/core/number_text.hpp"
 
 namespace bfar::eval {
 namespace {
@@ -121,13 +122,7 @@ std::optional<std::int64_t> seconds_to_us(std::string_view token) {
 
 std::int64_t parse_integer_us(std::string_view token, std::size_t line, const std::string& name) {
   std::int64_t value = 0;
-  const char* first = token.data();
-  if (!token.empty() && token.front() == '+') ++first;
-  // "+-5" is not a number: from_chars would read the '-' after the '+'.
-  if (first != token.data() && first != token.data() + token.size() && *first == '-')
-    first = token.data();
-  const auto [ptr, ec] = std::from_chars(first, token.data() + token.size(), value);
-  if (ec != std::errc() || ptr != token.data() + token.size())
+  if (!number_from_text(token, value))
     throw IoError(name, at_line(line) + "timestamp '" + std::string(token) +
                             "' is not an integer number of microseconds");
   return value;

@@ -1,16 +1,15 @@
 #include "bfar/io/ground_truth.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <string_view>
-#include <system_error>
 
 #include "bfar/io/atomic_file.hpp"
 #include "bfar/io/dataset_preset.hpp"
 #include "bfar/io/rigid3.hpp"
 #include "bfar/io/reader_text.hpp"
 #include "bfar/core/error.hpp"
+#include "bfar/core/number_text.hpp"
 
 namespace bfar::io {
 namespace {
@@ -33,18 +32,6 @@ void split_commas(std::string_view line, std::vector<std::string_view>& fields) 
     if (comma == std::string_view::npos) break;
     pos = comma + 1;
   }
-}
-
-template <class T>
-bool parse(std::string_view text, T& value) noexcept {
-  if (!text.empty() && text.front() == '+') {
-    text.remove_prefix(1);
-    if (!text.empty() && text.front() == '-') return false;  // "+-5": from_chars takes the '-'
-  }
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if constexpr (std::is_floating_point_v<T>)
-    if (ec == std::errc() && !std::isfinite(value)) return false;
-  return ec == std::errc() && end == text.data() + text.size();
 }
 
 // Reads a CSV once and hands each non-empty line's fields to `f`.
@@ -111,7 +98,7 @@ template <class T>
 T field(const CsvReader& csv, std::size_t line_no, const std::vector<std::string_view>& fields,
         std::size_t column, const char* what) {
   T value{};
-  if (!parse(fields[column], value))
+  if (!number_from_text(fields[column], value))
     csv.fail(line_no, std::string(what) + " '" + std::string(fields[column].substr(0, 40)) +
                           "' is not a " + (std::is_integral_v<T> ? "whole number" : "finite number"));
   return value;
@@ -275,7 +262,7 @@ GroundTruth parse_boreas_poses(std::string_view text, const fs::path& path,
   csv.for_each([&](std::size_t line_no, const std::vector<std::string_view>& fields) {
     if (col.empty()) {
       std::int64_t probe = 0;
-      if (parse(fields[0], probe)) {
+      if (number_from_text(fields[0], probe)) {
         col = {0, 1, 2, 3, 7, 8, 9};  // no header: the documented column order
       } else {
         col = column_indices(csv, line_no, fields,
@@ -351,7 +338,7 @@ GroundTruth parse_mulran_poses(std::string_view text, const fs::path& path,
   std::size_t out_of_order = 0, out_of_order_line = 0;
   csv.for_each([&](std::size_t line_no, const std::vector<std::string_view>& fields) {
     std::int64_t t_ns = 0;
-    if (rows.empty() && gt.rows == 0 && !parse(fields[0], t_ns)) return;  // a header line
+    if (rows.empty() && gt.rows == 0 && !number_from_text(fields[0], t_ns)) return;  // a header line
     if (fields.size() != 13)
       csv.fail(line_no, "has " + std::to_string(fields.size()) +
                             " fields, expected 13 (ns stamp and a row-major 3x4 pose)");
