@@ -11,6 +11,7 @@ bfar_library(odometry SOURCES
   features.cpp
   keyframes.cpp
   motion_compensation.cpp
+  nearest_grid.cpp
   odometry.cpp
   registration.cpp
   scan_faults.cpp
@@ -22,6 +23,7 @@ bfar_library(odometry SOURCES
   config.hpp
   features.hpp
   keyframes.hpp
+  nearest_grid.hpp
   odometry.hpp
   registration.hpp
   scan_faults.hpp

@@ -3,12 +3,10 @@
 // R n_i), is matched in EVERY keyframe of the window to the nearest target
 // j with |R mu_i + t - q_j| <= gate and R n_i . n_j >= cos(normal gate);
 // ties go to the lower target index. The result is that argmin whatever
-// order the candidates are visited in, so the search through the
-// keyframe's SpatialHash visits the cell of the moved point first, then
-// the rings around it, and skips every cell that cannot hold a point
-// nearer than the best so far (its rectangle, widened by kCellMargin for
-// the rounding of the cell coordinates, is farther than that): most fine
-// rounds then read one to three cells instead of nine.
+// order the candidates are visited in; the keyframe's NearestGrid
+// (nearest_grid.hpp) reads the grid rows within reach of the moved point,
+// its own first, and skips every row that cannot hold a point nearer than
+// the best so far.
 //
 // Contract: no errors; points must be finite. Allocation: `out` keeps its
 // capacity (none once it has held as many correspondences). Threads: pure

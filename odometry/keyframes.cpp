@@ -24,10 +24,7 @@ void KeyframeWindow::add(std::size_t scan_index, std::int64_t stamp_us, const io
   k.pose = pose;
   k.points.resize(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) k.points[i] = transformed(points[i], pose);
-  k.index.build(k.points.size(), cell_m_, [&](std::size_t i, double& x, double& y) {
-    x = k.points[i].mean.x();
-    y = k.points[i].mean.y();
-  });
+  k.grid.build(k.points, cell_m_);
 }
 
 bool keyframe_due(const io::Pose2& last_keyframe, const io::Pose2& current,

@@ -4,8 +4,8 @@
 // since the last keyframe, CFEAR §III-E).
 //
 // A keyframe stores its surface points in the world frame (moved by its
-// pose once, when added) and a SpatialHash of their means, so association
-// is a fixed-radius lookup.
+// pose once, when added) and a NearestGrid of their means and normals, so
+// association is a fixed-radius nearest search.
 //
 // Contract: no errors. Allocation: add() reuses the storage of the keyframe
 // it evicts, so a full window of keyframes of similar size stops
@@ -20,7 +20,7 @@
 
 #include "bfar/io/pose2.hpp"
 #include "bfar/odometry/config.hpp"
-#include "bfar/odometry/spatial_hash.hpp"
+#include "bfar/odometry/nearest_grid.hpp"
 #include "bfar/odometry/surface_points.hpp"
 
 namespace bfar::odometry {
@@ -30,7 +30,7 @@ struct Keyframe {
   std::int64_t stamp_us = 0;
   io::Pose2 pose;                     ///< T_{world<-keyframe}
   std::vector<SurfacePoint> points;   ///< world frame
-  SpatialHash index;                  ///< of points[i].mean
+  NearestGrid grid;                   ///< of points (index i = points[i])
 };
 
 class KeyframeWindow {

@@ -6,7 +6,7 @@
 //  1. associate (association.hpp): every source surface point i, moved by
 //     T (mean R mu_i + t, normal R n_i), is matched in EVERY keyframe of the
 //     window to the nearest target j with |R mu_i + t - q_j| <= D and
-//     R n_i . n_j >= cos(normal gate), through the keyframe's SpatialHash;
+//     R n_i . n_j >= cos(normal gate), through the keyframe's NearestGrid;
 //     D = association_distance_m, times coarse_association_factor in round
 //     0 (coarse to fine).
 //  2. build: the Ceres problem of min_T sum_ij w_ij rho(|r_ij(T)|^2) as ONE

@@ -46,8 +46,12 @@ TEST(Keyframes, WindowKeepsTheLastSInWorldFrame) {
   EXPECT_NEAR(window.latest().points[0].mean.x(), 4.0, 1e-12);
   EXPECT_NEAR(window.latest().points[0].mean.y(), 1.0, 1e-12);
   EXPECT_NEAR(window.latest().points[0].normal.y(), -1.0, 1e-12);
-  EXPECT_EQ(window.latest().index.size(), 1u);
-  EXPECT_EQ(window.latest().index.points_in(1, 0).size(), 1u);  // (4, 1) / 3 m -> cell (1, 0)
+  // Its grid finds it from within the gate, with a normal that agrees.
+  const NearestGrid& grid = window.latest().grid;
+  EXPECT_EQ(grid.size(), 1u);
+  EXPECT_EQ(grid.find({5.0, 2.5}, {0.0, -1.0}, 9.0, 0.9, 1).index, 0);
+  EXPECT_EQ(grid.find({5.0, 2.5}, {0.0, 1.0}, 9.0, 0.9, 1).index, -1);   // normal
+  EXPECT_EQ(grid.find({4.0, 4.1}, {0.0, -1.0}, 9.0, 0.9, 1).index, -1);  // 3.1 m away
   window.clear();
   EXPECT_TRUE(window.empty());
 }

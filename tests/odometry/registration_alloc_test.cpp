@@ -1,7 +1,7 @@
 // What registration allocates once warm, counted by replacing the global
 // operator new in this binary (its own, so no other suite is affected):
 //  - association (odometry/association.hpp) through the keyframes'
-//    SpatialHash, and the build of the one residual block (CostModel):
+//    NearestGrid, and the build of the one residual block (CostModel):
 //    nothing, for any pose and any number of correspondences up to the
 //    largest seen;
 //  - a whole align(): only what ceres::Solve allocates for itself (its

@@ -1,7 +1,8 @@
 # bfar::odometry tests: unit tests of each stage, then the pipeline on
 # synthetic scans rendered by tests/odometry/synthetic_radar.hpp.
 bfar_test(odometry_tests OPTIMIZED
-  SOURCES odometry/config_test.cpp odometry/se2_test.cpp odometry/spatial_hash_test.cpp
+  SOURCES odometry/association_test.cpp odometry/config_test.cpp odometry/se2_test.cpp
+          odometry/spatial_hash_test.cpp
           odometry/costs_test.cpp odometry/surface_points_test.cpp
           odometry/features_test.cpp odometry/motion_compensation_test.cpp
           odometry/keyframes_test.cpp odometry/odometry_test.cpp odometry/registration_test.cpp
