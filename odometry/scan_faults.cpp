@@ -1,5 +1,6 @@
 #include "bfar/odometry/scan_faults.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -47,6 +48,9 @@ struct Hash64 {
     return z ^ (z >> 31);
   }
 };
+
+// The most cells an 8-bit counter can count.
+constexpr std::size_t kCountBlock = 255;
 
 template <class Step>
 bool out_of_order(std::size_t n, bool either_way, Step step) noexcept {
@@ -97,14 +101,21 @@ ScanFaults find_scan_faults(const ScanView<T>& scan, std::uint64_t& content_hash
   for (std::size_t a = 0; a < scan.azimuths; ++a) {
     const T* row = scan.row(a);
     hash.add_bytes(reinterpret_cast<const unsigned char*>(row), scan.bins * sizeof(T));
-    // Counts, not a branch or a bool chain, so that the loop vectorises.
-    std::uint32_t row_same = 0, row_full = 0;
-    for (std::size_t b = 0; b < scan.bins; ++b) {
-      row_same += row[b] == first;
-      if constexpr (std::is_same_v<T, std::uint8_t>) row_full += row[b] == 255;
+    // Counts, not a branch or a bool chain, so that the loop vectorises; in
+    // blocks of 255 cells with 8-bit counters, which it does in byte lanes
+    // (with 32-bit counters each byte was widened twice, and counting was
+    // three quarters of this function).
+    for (std::size_t b0 = 0; b0 < scan.bins; b0 += kCountBlock) {
+      const std::size_t b1 = std::min(scan.bins, b0 + kCountBlock);
+      std::uint8_t block_same = 0, block_full = 0;
+      for (std::size_t b = b0; b < b1; ++b) {
+        block_same = static_cast<std::uint8_t>(block_same + (row[b] == first));
+        if constexpr (std::is_same_v<T, std::uint8_t>)
+          block_full = static_cast<std::uint8_t>(block_full + (row[b] == 255));
+      }
+      same += block_same;
+      full += block_full;
     }
-    same += row_same;
-    full += row_full;
   }
   content_hash = hash.value() | 1;  // never 0, which FrameFeatures keeps for "not hashed"
   f.blank = cells > 0 && same == cells;
