@@ -9,7 +9,7 @@ namespace {
 // Row bands are widened by this much before a row is skipped: the cell of a
 // point is floor(v * (1 / side)), which rounding can move across a boundary
 // by |v| * 2^-52 or so (2e-10 m at kFarM), and the distances are rounded
-// too. Beyond kFarM, and for a query outside the box, every row is read.
+// too. Beyond kFarM every row is read.
 constexpr double kRowMargin = 1e-6;
 constexpr double kFarM = 1e6;
 
@@ -21,28 +21,20 @@ double gap(std::int64_t d, double below, double above, double side) noexcept {
   return std::max(0.0, g - kRowMargin);
 }
 
-// The first cell of a box of at most `max_side` cells over cells [lo, hi],
-// centred on `centre` (a typical cell) when the range is wider.
+// The first cell of a box of `max_side` cells within cells [lo, hi] (wider
+// than that), centred on `centre` where the range allows.
 double box_first(double lo, double hi, double centre, std::int64_t max_side) noexcept {
   const auto side = static_cast<double>(max_side);
-  if (hi - lo + 1.0 <= side) return lo;
   const double first = std::max(lo, centre - std::floor(side / 2.0));
   return std::min(first, hi - side + 1.0);
 }
 
 }  // namespace
 
-std::int64_t NearestGrid::cell_of(double v, double first, std::int64_t cells,
-                                  bool& inside) const noexcept {
+std::int64_t NearestGrid::cell_of(double v, double first, std::int64_t cells) const noexcept {
   const double g = std::floor(v * inv_side_) - first;
-  if (g < 0.0) {
-    inside = false;
-    return 0;
-  }
-  if (g > static_cast<double>(cells - 1)) {
-    inside = false;
-    return cells - 1;
-  }
+  if (g < 0.0) return 0;
+  if (g > static_cast<double>(cells - 1)) return cells - 1;
   return static_cast<std::int64_t>(g);
 }
 
@@ -58,7 +50,7 @@ void NearestGrid::build(std::span<const SurfacePoint> points, double cell_m) {
     start_.assign(1, 0);
     return;
   }
-  double lo_x = 0.0, hi_x = 0.0, lo_y = 0.0, hi_y = 0.0, sum_x = 0.0, sum_y = 0.0;
+  double lo_x = 0.0, hi_x = 0.0, lo_y = 0.0, hi_y = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const double gx = std::floor(points[i].mean.x() * inv_side_);
     const double gy = std::floor(points[i].mean.y() * inv_side_);
@@ -66,23 +58,28 @@ void NearestGrid::build(std::span<const SurfacePoint> points, double cell_m) {
     hi_x = i == 0 ? gx : std::max(hi_x, gx);
     lo_y = i == 0 ? gy : std::min(lo_y, gy);
     hi_y = i == 0 ? gy : std::max(hi_y, gy);
-    // Clamped, so that a far outlier cannot drag the centre off the cloud.
-    sum_x += std::clamp(gx, -1e9, 1e9);
-    sum_y += std::clamp(gy, -1e9, 1e9);
   }
-  const double centre_x = std::round(sum_x / static_cast<double>(n));
-  const double centre_y = std::round(sum_y / static_cast<double>(n));
-  first_x_ = box_first(lo_x, hi_x, centre_x, kMaxSide);
-  first_y_ = box_first(lo_y, hi_y, centre_y, kMaxSide);
-  width_ = static_cast<std::int64_t>(std::min(hi_x - first_x_ + 1.0, static_cast<double>(kMaxSide)));
-  height_ = static_cast<std::int64_t>(std::min(hi_y - first_y_ + 1.0, static_cast<double>(kMaxSide)));
+  // A cloud wider than the box (far outliers) gets the box around its
+  // median cell, which outliers cannot drag off the cloud.
+  const auto median_cell = [&](bool x) {
+    scratch_.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      scratch_[i] = std::floor((x ? points[i].mean.x() : points[i].mean.y()) * inv_side_);
+    std::nth_element(scratch_.begin(), scratch_.begin() + static_cast<std::ptrdiff_t>(n / 2),
+                     scratch_.end());
+    return scratch_[n / 2];
+  };
+  const auto max_side = static_cast<double>(kMaxSide);
+  first_x_ = hi_x - lo_x + 1.0 <= max_side ? lo_x : box_first(lo_x, hi_x, median_cell(true), kMaxSide);
+  first_y_ = hi_y - lo_y + 1.0 <= max_side ? lo_y : box_first(lo_y, hi_y, median_cell(false), kMaxSide);
+  width_ = static_cast<std::int64_t>(std::min(hi_x - first_x_ + 1.0, max_side));
+  height_ = static_cast<std::int64_t>(std::min(hi_y - first_y_ + 1.0, max_side));
 
   // Counting sort by cell, stable: input order within a cell.
   start_.assign(static_cast<std::size_t>(width_ * height_) + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
-    bool inside = true;
-    const std::int64_t cx = cell_of(points[i].mean.x(), first_x_, width_, inside);
-    const std::int64_t cy = cell_of(points[i].mean.y(), first_y_, height_, inside);
+    const std::int64_t cx = cell_of(points[i].mean.x(), first_x_, width_);
+    const std::int64_t cy = cell_of(points[i].mean.y(), first_y_, height_);
     cell_[i] = static_cast<std::uint32_t>(cy * width_ + cx);
     ++start_[cell_[i] + 1];
   }
@@ -117,10 +114,12 @@ NearestGrid::Nearest NearestGrid::find(const Eigen::Vector2d& m, const Eigen::Ve
                                        std::int32_t reach) const noexcept {
   Nearest best{-1, gate2};
   if (packed_.empty()) return best;
-  bool inside = true;
-  const std::int64_t qx = cell_of(m.x(), first_x_, width_, inside);
-  const std::int64_t qy = cell_of(m.y(), first_y_, height_, inside);
-  const bool prune = inside && std::abs(m.x()) < kFarM && std::abs(m.y()) < kFarM;
+  const std::int64_t qx = cell_of(m.x(), first_x_, width_);
+  const std::int64_t qy = cell_of(m.y(), first_y_, height_);
+  // A row's points lie in its band, or beyond it away from the box for a
+  // border row, so its band's distance bounds theirs from below, for a
+  // clamped query too.
+  const bool prune = std::abs(m.x()) < kFarM && std::abs(m.y()) < kFarM;
   const std::int64_t x_lo = std::max<std::int64_t>(0, qx - reach);
   const std::int64_t x_hi = std::min<std::int64_t>(width_ - 1, qx + reach);
   const double below = m.y() - (first_y_ + static_cast<double>(qy)) * side_;

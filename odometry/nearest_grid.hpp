@@ -12,8 +12,9 @@
 // runs (r = ceil(gate / side)), skipping rows farther than the best so far.
 //
 // Cells are floor(x / side), floor(y / side), as the SpatialHash's, offset
-// by the box's first cell. The box is at most kMaxSide cells a side; a point
-// outside it (a far outlier) is put in the border cell it is clamped to,
+// by the box's first cell. The box is at most kMaxSide cells a side, around
+// the median cell of a cloud wider than that; a point outside it (a far
+// outlier) is put in the border cell it is clamped to,
 // and queries are clamped alike. Clamping moves two cells no further apart,
 // so every point within reach of a query stays within reach of the clamped
 // query and the result is exact; such outliers are only slower to search.
@@ -64,9 +65,8 @@ class NearestGrid {
   };
 
   // The grid column (row) of coordinate v: the global cell floor(v / side)
-  // less the box's first, clamped into [0, cells - 1]; `inside` is cleared
-  // when it had to be clamped.
-  std::int64_t cell_of(double v, double first, std::int64_t cells, bool& inside) const noexcept;
+  // less the box's first, clamped into [0, cells - 1].
+  std::int64_t cell_of(double v, double first, std::int64_t cells) const noexcept;
   // Scans points [begin, end) for a better candidate than `best`.
   void scan(std::uint32_t begin, std::uint32_t end, const Eigen::Vector2d& m,
             const Eigen::Vector2d& n, double cos_gate, Nearest& best) const noexcept;
@@ -81,6 +81,7 @@ class NearestGrid {
   std::vector<Packed> packed_;            // points sorted by cell (input order within one)
   std::vector<std::uint32_t> index_;      // per sorted point: its index in build()'s span
   std::vector<std::uint32_t> cell_;       // per input point: its cell (build scratch)
+  std::vector<double> scratch_;           // build scratch: cells, for the median
 };
 
 }  // namespace bfar::odometry

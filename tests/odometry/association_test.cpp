@@ -118,6 +118,54 @@ TEST(Association, IsTheBruteForceArgminForEveryGateAndPose) {
   EXPECT_GT(compared, 10000u);  // the clouds did overlap
 }
 
+// A cloud far wider than the grid's box: a third of its points are outliers
+// up to 10^5 m away (so that the row pruning, off beyond 10^6 m, is on for
+// the far queries too), which the grid clamps into its border cells. Every
+// query, inside the cloud or among the outliers, still gets the exact
+// nearest point.
+TEST(NearestGrid, StaysExactWhenOutliersAreClampedIntoTheBorder) {
+  std::mt19937 rng(29);
+  std::vector<SurfacePoint> points = cloud(rng, 400, 50.0);
+  std::uniform_real_distribution<double> far(-1.0e5, 1.0e5);
+  std::uniform_real_distribution<double> angle(-std::numbers::pi, std::numbers::pi);
+  for (int i = 0; i < 200; ++i) points.push_back(point_at(far(rng), far(rng), angle(rng), 0.5, 5));
+  for (int i = 0; i < 20; ++i) {  // a few neighbours for the far queries below
+    const SurfacePoint& p = points[400 + static_cast<std::size_t>(i)];
+    points.push_back(point_at(p.mean.x() + 0.5, p.mean.y() - 0.25, angle(rng), 0.5, 5));
+  }
+  NearestGrid grid;
+  grid.build(points, kCellM);
+  ASSERT_EQ(grid.size(), points.size());
+  std::uniform_real_distribution<double> near(-60.0, 60.0);
+  std::size_t found = 0;
+  for (int q = 0; q < 2000; ++q) {
+    Eigen::Vector2d m(near(rng), near(rng));
+    if (q % 4 == 3) m = points[400 + static_cast<std::size_t>(q % 20)].mean + Eigen::Vector2d(0.3, 0.2);
+    const double a = angle(rng);
+    const Eigen::Vector2d n(std::cos(a), std::sin(a));
+    for (const double gate : {kCellM, 2.0 * kCellM}) {
+      const auto reach = static_cast<std::int32_t>(std::ceil(gate / kCellM - 1e-9));
+      const double cos_gate = std::cos(60.0 * std::numbers::pi / 180.0);
+      std::int64_t want = -1;
+      double best = gate * gate;
+      for (std::size_t j = 0; j < points.size(); ++j) {
+        const double d2 = (points[j].mean - m).squaredNorm();
+        if (d2 > best || (want >= 0 && d2 == best)) continue;
+        if (n.dot(points[j].normal) < cos_gate) continue;
+        want = static_cast<std::int64_t>(j);
+        best = d2;
+      }
+      const NearestGrid::Nearest got = grid.find(m, n, gate * gate, cos_gate, reach);
+      ASSERT_EQ(got.index, want) << "query " << q << " at " << m.transpose() << ", gate " << gate;
+      if (want >= 0) {
+        EXPECT_EQ(got.d2, best);
+        ++found;
+      }
+    }
+  }
+  EXPECT_GT(found, 1000u);
+}
+
 TEST(Association, FindsNothingInAnEmptyWindowOrKeyframe) {
   std::mt19937 rng(3);
   const std::vector<SurfacePoint> source = cloud(rng, 50, 20.0);
