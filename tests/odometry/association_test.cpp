@@ -50,6 +50,20 @@ std::vector<SurfacePoint> cloud(std::mt19937& rng, std::size_t n, double half_wi
   return out;
 }
 
+// The nearest of `targets` to m within the gate whose normal passes, ties to
+// the lower index, by looking at every target.
+NearestGrid::Nearest brute_nearest(std::span<const SurfacePoint> targets, const Eigen::Vector2d& m,
+                                   const Eigen::Vector2d& n, double gate2, double cos_gate) {
+  NearestGrid::Nearest best{-1, gate2};
+  for (std::size_t j = 0; j < targets.size(); ++j) {
+    const double d2 = (targets[j].mean - m).squaredNorm();
+    if (d2 > best.d2 || (best.index >= 0 && d2 == best.d2)) continue;
+    if (n.dot(targets[j].normal) < cos_gate) continue;
+    best = {static_cast<std::int64_t>(j), d2};
+  }
+  return best;
+}
+
 // What associate() must return, by looking at every target.
 std::vector<Correspondence> brute_force(std::span<const SurfacePoint> source,
                                         const KeyframeWindow& window, const io::Pose2& pose,
@@ -66,15 +80,7 @@ std::vector<Correspondence> brute_force(std::span<const SurfacePoint> source,
                               s * src.mean.x() + c * src.mean.y() + pose.y);
       const Eigen::Vector2d n(c * src.normal.x() - s * src.normal.y(),
                               s * src.normal.x() + c * src.normal.y());
-      std::int64_t best = -1;
-      double best_d2 = gate * gate;
-      for (std::size_t j = 0; j < targets.size(); ++j) {
-        const double d2 = (targets[j].mean - m).squaredNorm();
-        if (d2 > best_d2 || (best >= 0 && d2 == best_d2)) continue;
-        if (n.dot(targets[j].normal) < cos_gate) continue;
-        best = static_cast<std::int64_t>(j);
-        best_d2 = d2;
-      }
+      const std::int64_t best = brute_nearest(targets, m, n, gate * gate, cos_gate).index;
       if (best < 0) continue;
       SurfacePoint moved = src;
       moved.normal = n;
@@ -146,19 +152,11 @@ TEST(NearestGrid, StaysExactWhenOutliersAreClampedIntoTheBorder) {
     for (const double gate : {kCellM, 2.0 * kCellM}) {
       const auto reach = static_cast<std::int32_t>(std::ceil(gate / kCellM - 1e-9));
       const double cos_gate = std::cos(60.0 * std::numbers::pi / 180.0);
-      std::int64_t want = -1;
-      double best = gate * gate;
-      for (std::size_t j = 0; j < points.size(); ++j) {
-        const double d2 = (points[j].mean - m).squaredNorm();
-        if (d2 > best || (want >= 0 && d2 == best)) continue;
-        if (n.dot(points[j].normal) < cos_gate) continue;
-        want = static_cast<std::int64_t>(j);
-        best = d2;
-      }
+      const NearestGrid::Nearest want = brute_nearest(points, m, n, gate * gate, cos_gate);
       const NearestGrid::Nearest got = grid.find(m, n, gate * gate, cos_gate, reach);
-      ASSERT_EQ(got.index, want) << "query " << q << " at " << m.transpose() << ", gate " << gate;
-      if (want >= 0) {
-        EXPECT_EQ(got.d2, best);
+      ASSERT_EQ(got.index, want.index) << "query " << q << " at " << m.transpose() << ", gate " << gate;
+      if (want.index >= 0) {
+        EXPECT_EQ(got.d2, want.d2);
         ++found;
       }
     }
