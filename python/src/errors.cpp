@@ -11,6 +11,8 @@
 #include <filesystem>
 #include <system_error>
 
+#include <nanobind/eval.h>
+
 #include "bfar/core/error.hpp"
 #include "bindings.hpp"
 
@@ -25,9 +27,10 @@ PyObject* g_io = nullptr;
 PyObject* g_not_found = nullptr;
 PyObject* g_backend = nullptr;
 
-PyObject* new_type(nb::module_& m, const char* name, const char* doc, nb::handle bases) {
+PyObject* new_type(nb::module_& m, const char* name, const char* doc, nb::handle bases,
+                   nb::handle body = nb::handle()) {
   const std::string qualified = std::string("bfar.") + name;
-  PyObject* type = PyErr_NewExceptionWithDoc(qualified.c_str(), doc, bases.ptr(), nullptr);
+  PyObject* type = PyErr_NewExceptionWithDoc(qualified.c_str(), doc, bases.ptr(), body.ptr());
   if (type == nullptr) throw nb::python_error();
   m.attr(name) = nb::handle(type);
   return type;
@@ -60,9 +63,15 @@ void bind_errors(nb::module_& m) {
                       pair(g_error, PyExc_ValueError));
   g_input = new_type(m, "InputError", "Input data that cannot be processed.",
                      pair(g_error, PyExc_ValueError));
+  // OSError's own __str__ turns an instance with .filename set into
+  // "[Errno None] None: 'path'", dropping the message: keep the C++ what().
+  nb::dict io_body, builtins;
+  builtins["__builtins__"] = nb::handle(PyEval_GetBuiltins());
+  nb::exec("def __str__(self):\n    return str(self.args[0]) if self.args else ''\n", builtins,
+           io_body);
   g_io = new_type(m, "IoError",
                   "A file that cannot be read or written; .filename names it, .problem says why.",
-                  pair(g_error, PyExc_OSError));
+                  pair(g_error, PyExc_OSError), io_body);
   g_not_found = new_type(m, "FileNotFound", "An IoError for a path that does not exist.",
                          pair(g_io, PyExc_FileNotFoundError));
   g_backend = new_type(m, "BackendError",

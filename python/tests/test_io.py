@@ -24,6 +24,8 @@ def test_file_errors(tmp_path):
         bfar.read_scan(missing)
     assert isinstance(info.value, FileNotFoundError) and isinstance(info.value, bfar.IoError)
     assert info.value.filename == str(missing) and str(missing) in str(info.value)
+    # The message is bfar's, not OSError's "[Errno None] None: 'path'".
+    assert str(info.value) == f"{missing}: {info.value.problem}" and "does not exist" in str(info.value)
     junk = tmp_path / "junk.bin"
     junk.write_bytes(b"not a scan")
     with pytest.raises(bfar.IoError) as info:
