@@ -186,7 +186,7 @@ class Odometry:
 
     def process(self, scan: numpy.typing.NDArray[Any] | Scan, stamp_us: int | None = None, *, resolution: float | None = None) -> object:
         """
-        Processes the next scan (a bfar.Scan, or a 2-D array with stamp_us and resolution). Releases the GIL. Returns a record: index, stamp_us, reference_us, pose and relative (x, y, yaw), velocity (vx, vy, omega), degenerate, keyframe, status, converged, rounds, iterations, correspondences, inliers, final_cost, points, surface_points, timings_ms.
+        Processes the next scan (a bfar.Scan, or a 2-D array with stamp_us and resolution). Releases the GIL. Returns a record: index, stamp_us, reference_us, pose and relative (x, y, yaw), velocity (vx, vy, omega), degenerate, keyframe, faults (the names of the scan's faults: blank, saturated, invalid_azimuths, azimuth_order, duplicate; a flagged scan's pose is the prediction), status, converged, rounds, iterations, correspondences, inliers, final_cost, points, surface_points, timings_ms.
         """
 
     def reset(self) -> None:
@@ -200,9 +200,9 @@ class Odometry:
     def scans(self) -> int:
         """Scans processed."""
 
-def run_odometry(sequence: str | os.PathLike | Sequence, *, preset: str = 'cfear3', dataset: str | None = None, detector: Detector | None = None, backend: str | None = None, threads: int = 1, begin: int = 0, end: int | None = None, lengths_m: _Sequence[float] | None = None, step: int | None = None) -> object:
+def run_odometry(sequence: str | os.PathLike | Sequence, *, preset: str = 'cfear3', dataset: str | None = None, detector: Detector | None = None, backend: str | None = None, threads: int = 1, begin: int = 0, end: int | None = None, lengths_m: _Sequence[float] | None = None, step: int | None = None, skip_bad: bool = False) -> object:
     """
-    Runs odometry over a whole sequence (a path or a bfar.Sequence; eval/sequence_run.hpp) with `threads` detection workers, and evaluates it against the ground truth. dataset: the preset's dataset (None: the sequence's format). lengths_m / step: KITTI drift segment lengths and start step. Releases the GIL. Returns a record: poses (n, 3), stamps_us, ground_truth (m, 3), ground_truth_stamps_us, frames, degenerate, keyframes, mean_detections, mean_surface_points, hz, wall_s and metrics (None without ground truth): drift_trans_pct, drift_rot_deg_per_100m, drift_segments, ate_m, ate_unaligned_m, rpe_trans_rmse_m, rpe_rot_rmse_deg, rpe_trans_mean_pct, length_m.
+    Runs odometry over a whole sequence (a path or a bfar.Sequence; eval/sequence_run.hpp) with `threads` detection workers, and evaluates it against the ground truth. dataset: the preset's dataset (None: the sequence's format). lengths_m / step: KITTI drift segment lengths and start step. skip_bad: skip a scan that cannot be read or that the odometry rejects (its stamps out of order), listing it in `skipped`, instead of raising (IoError / InputError naming the file). Releases the GIL. Returns a record: poses (n, 3), stamps_us, ground_truth (m, 3), ground_truth_stamps_us, frames, degenerate, keyframes, mean_detections, mean_surface_points, hz, wall_s and metrics (None without ground truth): drift_trans_pct, drift_rot_deg_per_100m, drift_segments, ate_m, ate_unaligned_m, rpe_trans_rmse_m, rpe_rot_rmse_deg, rpe_trans_mean_pct, length_m; flagged (a record per scan with a fault: index, stamp_us, faults) and skipped (a record per scan that could not be read: index, path, reason).
     """
 
 def simulate(scenario: str = 'urban', *, frames: int = 100, seed: int = 1, length_m: float | None = None, speed_mps: float | None = None, first_stamp_us: int | None = None, out: str | os.PathLike | None = None, threads: int = 0, force: bool = False) -> object:

@@ -7,6 +7,7 @@
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <mutex>
 #include <optional>
@@ -33,6 +34,19 @@ odometry::OdometryConfig make_config(const std::string& preset, const std::strin
   return config;
 }
 
+// The set faults' names ("blank", "saturated", "invalid_azimuths",
+// "azimuth_order", "duplicate"; odometry/scan_faults.hpp), as a list.
+nb::list fault_names(const odometry::ScanFaults& faults) {
+  nb::list out;
+  const std::string names = faults.names();
+  for (std::size_t start = 0; start < names.size();) {
+    const std::size_t comma = std::min(names.find(',', start), names.size());
+    out.append(names.substr(start, comma - start));
+    start = comma + 1;
+  }
+  return out;
+}
+
 nb::object step_record(const odometry::OdometryStep& s) {
   nb::dict d;
   d["index"] = s.index;
@@ -43,6 +57,7 @@ nb::object step_record(const odometry::OdometryStep& s) {
   d["velocity"] = nb::make_tuple(s.velocity.vx, s.velocity.vy, s.velocity.omega);
   d["degenerate"] = s.degenerate;
   d["keyframe"] = s.keyframe;
+  d["faults"] = fault_names(s.faults);
   d["status"] = std::string(odometry::to_string(s.registration.status));
   d["converged"] = s.registration.converged;
   d["rounds"] = s.registration.rounds;
@@ -126,7 +141,8 @@ class PyOdometry {
 nb::object run(nb::handle sequence, const std::string& preset, std::optional<std::string> dataset,
                nb::handle detector, std::optional<std::string> backend, std::size_t threads,
                std::size_t begin, std::optional<std::size_t> end,
-               std::optional<std::vector<double>> lengths_m, std::optional<int> step) {
+               std::optional<std::vector<double>> lengths_m, std::optional<int> step,
+               bool skip_bad) {
   std::optional<PySequence> opened;
   const PySequence* seq = nullptr;
   if (nb::isinstance<PySequence>(sequence)) {
@@ -141,6 +157,7 @@ nb::object run(nb::handle sequence, const std::string& preset, std::optional<std
   options.threads = threads;
   options.begin = begin;
   options.end = end;
+  options.skip_bad = skip_bad;
   if (lengths_m) options.evaluation.drift.lengths_m = *lengths_m;
   if (step) options.evaluation.drift.step = *step;
   eval::RunResult r;
@@ -162,6 +179,24 @@ nb::object run(nb::handle sequence, const std::string& preset, std::optional<std
   d["hz"] = r.hz;
   d["wall_s"] = r.wall_s;
   d["metrics"] = metrics_record(r.evaluation);
+  nb::list flagged;
+  for (const auto& f : r.flagged) {
+    nb::dict scan;
+    scan["index"] = f.index;
+    scan["stamp_us"] = f.stamp_us;
+    scan["faults"] = fault_names(f.faults);
+    flagged.append(record(scan));
+  }
+  d["flagged"] = flagged;
+  nb::list skipped;
+  for (const auto& k : r.skipped) {
+    nb::dict scan;
+    scan["index"] = k.index;
+    scan["path"] = k.path.string();
+    scan["reason"] = k.reason;
+    skipped.append(record(scan));
+  }
+  d["skipped"] = skipped;
   return record(d);
 }
 
@@ -185,9 +220,10 @@ void bind_odometry(nb::module_& m) {
            nb::kw_only(), nb::arg("resolution") = nb::none(),
            "Processes the next scan (a bfar.Scan, or a 2-D array with stamp_us and resolution). "
            "Releases the GIL. Returns a record: index, stamp_us, reference_us, pose and relative "
-           "(x, y, yaw), velocity (vx, vy, omega), degenerate, keyframe, status, converged, "
-           "rounds, iterations, correspondences, inliers, final_cost, points, surface_points, "
-           "timings_ms.")
+           "(x, y, yaw), velocity (vx, vy, omega), degenerate, keyframe, faults (the names of "
+           "the scan's faults: blank, saturated, invalid_azimuths, azimuth_order, duplicate; "
+           "a flagged scan's pose is the prediction), status, converged, rounds, iterations, "
+           "correspondences, inliers, final_cost, points, surface_points, timings_ms.")
       .def("reset", &PyOdometry::reset, "Back to the state before the first scan.")
       .def_prop_ro("pose", &PyOdometry::pose, "T_{world<-last scan} as (x, y, yaw).")
       .def_prop_ro("scans", &PyOdometry::scans, "Scans processed.");
@@ -196,14 +232,20 @@ void bind_odometry(nb::module_& m) {
         nb::arg("dataset") = nb::none(), nb::arg("detector") = nb::none(),
         nb::arg("backend") = nb::none(), nb::arg("threads") = 1, nb::arg("begin") = 0,
         nb::arg("end") = nb::none(), nb::arg("lengths_m") = nb::none(), nb::arg("step") = nb::none(),
+        nb::arg("skip_bad") = false,
         "Runs odometry over a whole sequence (a path or a bfar.Sequence; eval/sequence_run.hpp) "
         "with `threads` detection workers, and evaluates it against the ground truth. dataset: "
         "the preset's dataset (None: the sequence's format). lengths_m / step: KITTI drift "
-        "segment lengths and start step. Releases the GIL. Returns a record: poses (n, 3), "
+        "segment lengths and start step. skip_bad: skip a scan that cannot be read or that the "
+        "odometry rejects (its stamps out of order), listing it in `skipped`, instead of "
+        "raising (IoError / InputError naming the file). Releases the GIL. Returns a record: "
+        "poses (n, 3), "
         "stamps_us, ground_truth (m, 3), ground_truth_stamps_us, frames, degenerate, keyframes, "
         "mean_detections, mean_surface_points, hz, wall_s and metrics (None without ground "
         "truth): drift_trans_pct, drift_rot_deg_per_100m, drift_segments, ate_m, "
-        "ate_unaligned_m, rpe_trans_rmse_m, rpe_rot_rmse_deg, rpe_trans_mean_pct, length_m.");
+        "ate_unaligned_m, rpe_trans_rmse_m, rpe_rot_rmse_deg, rpe_trans_mean_pct, length_m; "
+        "flagged (a record per scan with a fault: index, stamp_us, faults) and skipped (a "
+        "record per scan that could not be read: index, path, reason).");
 }
 
 }  // namespace bfar::python

@@ -1,3 +1,7 @@
+import shutil
+import struct
+import zlib
+
 import numpy as np
 import pytest
 
@@ -50,6 +54,24 @@ def test_odometry_on_arrays(drive):
         odo.process(drive.scans[0], 1)
 
 
+def test_odometry_flags_bad_scans_and_keeps_their_pose_a_prediction(drive):
+    odo = bfar.Odometry("cfear3")
+    steps = [odo.process(s, int(t), resolution=drive.resolution_m)
+             for s, t in zip(drive.scans[:6], drive.stamps_us[:6])]
+    assert all(s.faults == [] for s in steps)
+    stamp = int(drive.stamps_us[6])
+    blank = odo.process(np.zeros_like(drive.scans[6]), stamp, resolution=drive.resolution_m)
+    assert blank.faults == ["blank"] and blank.degenerate
+    full = np.full_like(drive.scans[7], 255)
+    saturated = odo.process(full, stamp + 1, resolution=drive.resolution_m)
+    assert "saturated" in saturated.faults and saturated.degenerate
+    again = odo.process(drive.scans[7], int(drive.stamps_us[7]), resolution=drive.resolution_m)
+    assert again.faults == []
+    twice = odo.process(drive.scans[7], int(drive.stamps_us[7]) + 1, resolution=drive.resolution_m)
+    assert twice.faults == ["duplicate"] and twice.degenerate
+    assert np.all(np.isfinite([blank.pose, saturated.pose, twice.pose]))
+
+
 def test_odometry_overrides_and_errors():
     det = bfar.Detector("kstrongest", k=20, z_min=60.0)
     bfar.Odometry("cfear1", detector=det, backend="scalar")
@@ -71,6 +93,51 @@ def test_run_over_a_simulated_sequence(sim_folder, tmp_path):
     assert np.array_equal(again.poses, run.poses)  # identical for every thread count
     with pytest.raises(bfar.FileNotFound):
         bfar.run_odometry(tmp_path / "missing")
+
+
+def blank_oxford_png(path):
+    """Rewrites an Oxford radar PNG (as bfar writes it: 8-bit gray, no row
+    filters) with every power byte 0 and the 11 metadata columns kept."""
+    data = path.read_bytes()
+    pos, chunks = 8, []
+    while pos < len(data):
+        length, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        chunks.append((kind, data[pos + 8:pos + 8 + length]))
+        pos += 12 + length
+    width, height = struct.unpack(">II", chunks[0][1][:8])
+    rows = bytearray(zlib.decompress(b"".join(c for k, c in chunks if k == b"IDAT")))
+    assert len(rows) == height * (width + 1)
+    for r in range(height):
+        start = r * (width + 1)
+        assert rows[start] == 0  # filter None
+        rows[start + 12:start + 1 + width] = bytes(width - 11)
+
+    def chunk(kind, body):
+        return struct.pack(">I", len(body)) + kind + body + struct.pack(">I", zlib.crc32(kind + body))
+
+    path.write_bytes(data[:8] + chunk(b"IHDR", chunks[0][1]) + chunk(b"IDAT", zlib.compress(bytes(rows)))
+                     + chunk(b"IEND", b""))
+
+
+def test_run_reports_skipped_and_flagged_scans(sim_folder, tmp_path):
+    clean = bfar.run_odometry(sim_folder, lengths_m=[5.0, 10.0], step=2)
+    assert clean.flagged == [] and clean.skipped == []
+    folder = tmp_path / "urban"
+    shutil.copytree(sim_folder, folder)
+    scans = sorted((folder / "radar").glob("*.png"))
+    cut = scans[10].read_bytes()
+    scans[10].write_bytes(cut[: len(cut) // 2])  # a partly written file
+    with pytest.raises(bfar.IoError) as info:
+        bfar.run_odometry(folder, lengths_m=[5.0, 10.0], step=2)
+    assert info.value.filename == str(scans[10]) and "truncated" in str(info.value)
+    run = bfar.run_odometry(folder, lengths_m=[5.0, 10.0], step=2, skip_bad=True)
+    assert [k.index for k in run.skipped] == [10] and run.frames == 39
+    assert run.skipped[0].path.endswith(scans[10].name) and "truncated" in run.skipped[0].reason
+    assert run.flagged == []
+    blank_oxford_png(scans[20])
+    run = bfar.run_odometry(folder, lengths_m=[5.0, 10.0], step=2, skip_bad=True)
+    assert [(f.index, f.faults) for f in run.flagged] == [(20, ["blank"])]
+    assert run.flagged[0].stamp_us == int(scans[20].stem) and np.all(np.isfinite(run.poses))
 
 
 def test_oxford_clip_odometry():
