@@ -33,7 +33,7 @@ double box_first(double lo, double hi, double centre, std::int64_t max_side) noe
 
 std::int64_t NearestGrid::cell_of(double v, double first, std::int64_t cells) const noexcept {
   const double g = std::floor(v * inv_side_) - first;
-  if (g < 0.0) return 0;
+  if (!(g >= 0.0)) return 0;  // NaN too (outside the contract, but never UB)
   if (g > static_cast<double>(cells - 1)) return cells - 1;
   return static_cast<std::int64_t>(g);
 }
