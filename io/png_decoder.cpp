@@ -16,11 +16,6 @@ constexpr std::size_t kIhdrLength = 13;
 constexpr std::uint32_t kSrgbGamma = 45455;
 constexpr std::uint32_t kGammaTolerance = kSrgbGamma / 50;
 
-std::uint32_t load_be32(const std::uint8_t* bytes) {
-  return (std::uint32_t{bytes[0]} << 24) | (std::uint32_t{bytes[1]} << 16) |
-         (std::uint32_t{bytes[2]} << 8) | std::uint32_t{bytes[3]};
-}
-
 [[noreturn]] void fail_corrupt(const std::string& path, const std::string& problem) {
   throw IoError(path, "cannot decode PNG (truncated or corrupt): " + problem);
 }
@@ -43,10 +38,7 @@ std::string type_text(const std::uint8_t* type) {
 }  // namespace
 
 PngChunkFacts inspect_png_chunks(std::span<const std::uint8_t> bytes, const std::string& path) {
-  if (bytes.empty()) throw IoError(path, "file is empty");
-  if (bytes.size() < kPngSignature.size() ||
-      std::memcmp(bytes.data(), kPngSignature.data(), kPngSignature.size()) != 0)
-    throw IoError(path, "not a PNG file (no PNG signature)");
+  check_png_signature(bytes, path);
 
   PngChunkFacts facts;
   bool seen_ihdr = false;

@@ -26,18 +26,10 @@ constexpr int kColourGray = 0;
   throw IoError(name, problem);
 }
 
-std::uint32_t be32(const std::uint8_t* p) {
-  return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) |
-         std::uint32_t{p[3]};
-}
-
 // The signature and IHDR checks on a file's first bytes, for its size alone
 // (the decoder checks the whole chunk list: inspect_png_chunks).
 void check_head(std::span<const std::uint8_t> head, const std::string& path) {
-  if (head.empty()) fail(path, "file is empty");
-  if (head.size() < kPngSignature.size() ||
-      std::memcmp(head.data(), kPngSignature.data(), kPngSignature.size()) != 0)
-    fail(path, "not a PNG file (no PNG signature)");
+  check_png_signature(head, path);
   if (head.size() < kIhdrEnd || std::memcmp(head.data() + 12, "IHDR", 4) != 0)
     fail(path, "cannot decode PNG (truncated or corrupt): no IHDR chunk");
 }
@@ -67,7 +59,7 @@ PngSize read_png_size(const fs::path& path) {
 
 PngSize png_size_of(std::span<const std::uint8_t> head, const std::string& name) {
   check_head(head, name);
-  return {be32(head.data() + 16), be32(head.data() + 20)};
+  return {load_be32(head.data() + 16), load_be32(head.data() + 20)};
 }
 
 GrayImage read_gray_png(const fs::path& path) {
