@@ -47,10 +47,7 @@ void associate(std::span<const SurfacePoint> source, const KeyframeWindow& windo
         static_cast<std::int32_t>(std::ceil(gate / keyframe.grid.cell_size() - 1e-9));
     for (std::size_t i = 0; i < source.size(); ++i) {
       const SurfacePoint& src = source[i];
-      const Eigen::Vector2d m(c * src.mean.x() - s * src.mean.y() + pose.x,
-                              s * src.mean.x() + c * src.mean.y() + pose.y);
-      const Eigen::Vector2d n(c * src.normal.x() - s * src.normal.y(),
-                              s * src.normal.x() + c * src.normal.y());
+      const auto [m, n] = moved(src, pose, c, s);
       const NearestGrid::Nearest best = keyframe.grid.find(m, n, gate * gate, cos_gate, reach);
       if (best.index < 0) continue;
       const SurfacePoint& tgt = keyframe.points[static_cast<std::size_t>(best.index)];

@@ -32,6 +32,18 @@ struct Correspondence {
   double weight = 1.0;
 };
 
+/// A source point's mean and normal moved by a pose whose rotation is
+/// (c, s) = (cos yaw, sin yaw): R mu + t and R n, the expressions
+/// association matches with (inline: it runs for every point and round).
+struct MovedPoint {
+  Eigen::Vector2d mean;
+  Eigen::Vector2d normal;
+};
+inline MovedPoint moved(const SurfacePoint& p, const io::Pose2& pose, double c, double s) noexcept {
+  return {{c * p.mean.x() - s * p.mean.y() + pose.x, s * p.mean.x() + c * p.mean.y() + pose.y},
+          {c * p.normal.x() - s * p.normal.y(), s * p.normal.x() + c * p.normal.y()}};
+}
+
 /// The residual weight w_ij of a source point (already moved into the world
 /// frame) and a target, for `weighting` (see config.hpp).
 double residual_weight(ResidualWeighting weighting, const SurfacePoint& source_world,

@@ -75,18 +75,15 @@ std::vector<Correspondence> brute_force(std::span<const SurfacePoint> source,
     const auto& targets = window[k].points;
     for (std::size_t i = 0; i < source.size(); ++i) {
       const SurfacePoint& src = source[i];
-      // Moved with association.cpp's own expressions, so the distances are the same bits.
-      const Eigen::Vector2d m(c * src.mean.x() - s * src.mean.y() + pose.x,
-                              s * src.mean.x() + c * src.mean.y() + pose.y);
-      const Eigen::Vector2d n(c * src.normal.x() - s * src.normal.y(),
-                              s * src.normal.x() + c * src.normal.y());
+      // Moved as associate() moves it, so the distances are the same bits.
+      const auto [m, n] = moved(src, pose, c, s);
       const std::int64_t best = brute_nearest(targets, m, n, gate * gate, cos_gate).index;
       if (best < 0) continue;
-      SurfacePoint moved = src;
-      moved.normal = n;
+      SurfacePoint src_world = src;
+      src_world.normal = n;
       out.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(k),
                      static_cast<std::uint32_t>(best),
-                     residual_weight(settings.weighting, moved,
+                     residual_weight(settings.weighting, src_world,
                                      targets[static_cast<std::size_t>(best)])});
     }
   }
