@@ -35,6 +35,9 @@
 namespace {
 
 constexpr std::size_t kFrames = 40;
+// Scans 0 and 1: the first keyframe, and the start-up registration from an
+// unknown velocity (several guesses, then the de-skew rounds; odometry.cpp).
+constexpr std::size_t kStartupScans = 2;
 
 struct Input {
   std::vector<bfar::ScanU8> scans;
@@ -62,7 +65,7 @@ const Input& input() {
 void run_odometry(benchmark::State& state, const bfar::odometry::OdometryConfig& config) {
   const Input& in = input();
   bfar::odometry::StageTimings sum;
-  double detections = 0.0, surface = 0.0;
+  double detections = 0.0, surface = 0.0, startup_ms = 0.0;
   std::size_t scans = 0;
   bfar::odometry::Odometry odometry(config);
   for (auto _ : state) {
@@ -70,6 +73,7 @@ void run_odometry(benchmark::State& state, const bfar::odometry::OdometryConfig&
     for (std::size_t i = 0; i < in.scans.size(); ++i) {
       const bfar::odometry::OdometryStep step = odometry.process(in.scans[i].view(), in.stamps[i]);
       sum += step.timings;
+      if (i < kStartupScans) startup_ms += step.timings.total_ms;
       detections += static_cast<double>(step.points);
       surface += static_cast<double>(step.surface_points);
       benchmark::DoNotOptimize(step.pose);
@@ -86,6 +90,11 @@ void run_odometry(benchmark::State& state, const bfar::odometry::OdometryConfig&
   state.counters["registration_ms"] = mean.registration_ms;
   state.counters["total_ms"] = mean.total_ms;
   state.counters["detect_share_pct"] = 100.0 * sum.detect_ms / sum.total_ms;
+  const double runs = static_cast<double>(state.iterations());
+  state.counters["startup_ms"] = startup_ms / runs;
+  // Scans per second once started: the rate over a long sequence.
+  state.counters["steady_scans_per_s"] =
+      (n - runs * kStartupScans) / ((sum.total_ms - startup_ms) * 1e-3);
   state.counters["detections"] = detections / n;
   state.counters["surface_points"] = surface / n;
 }

@@ -142,9 +142,10 @@ struct RegistrationSettings {
   /// Largest angle between a source normal and its target's normal.
   double normal_angle_gate_deg = 30.0;
   int max_rounds = 4;       ///< re-association rounds (associate, then solve)
-  int max_iterations = 10;  ///< Ceres iterations per round
-  /// Ceres stops a round when the cost changes by less than this fraction
-  /// (its default 1e-6 spends many iterations on the near-L1 Huber tail).
+  int max_iterations = 10;  ///< solver (Levenberg-Marquardt) steps per round
+  /// The solver stops a round when a step changes the cost by less than
+  /// this fraction of it (1e-6 spends many iterations on the near-L1 Huber
+  /// tail).
   double solver_function_tolerance = 1e-4;
   /// A fine round that moves the pose less than this has settled: stop.
   double round_tolerance_m = 5e-3;

@@ -1,5 +1,6 @@
 #include "bfar/odometry/cost_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -55,7 +56,7 @@ struct DistributionKind {
   }
 };
 
-// |r|^2 as Ceres computes a block's squared norm (sum of squares in row order).
+// |r|^2, the sum of squares in row order.
 template <int kRows>
 double squared(const double* r) noexcept {
   double s = r[0] * r[0];
@@ -68,8 +69,8 @@ double squared(const double* r) noexcept {
 // w >= 0) have rho'' <= 0 everywhere, where Ceres scales the Jacobian and
 // then the residual rows by sqrt(rho'), the order and arithmetic below.
 // Its curvature branch (rho'' > 0 and s > 0) is not reached by them; a
-// loss that reaches it fails the evaluation (NaN) rather than be
-// approximated. j may be null.
+// loss that reaches it makes the rows NaN rather than be approximated.
+// j may be null.
 template <int kRows>
 void correct(double s, const double rho[3], double* r, double* j) noexcept {
   if (s != 0.0 && rho[2] > 0.0) {
@@ -84,13 +85,11 @@ void correct(double s, const double rho[3], double* r, double* j) noexcept {
 }
 
 template <class Kind>
-class FoldedCostModel final : public CostModel, public ceres::CostFunction {
+class FoldedCostModel final : public CostModel {
   static constexpr int kRows = Kind::kRows;
   static_assert(kRows <= kMaxResiduals);
 
  public:
-  FoldedCostModel() { mutable_parameter_block_sizes()->push_back(3); }
-
   int residual_size() const noexcept override { return kRows; }
   std::size_t size() const noexcept override { return terms_.size(); }
 
@@ -99,37 +98,54 @@ class FoldedCostModel final : public CostModel, public ceres::CostFunction {
     loss_scale_ = scale;
     terms_.clear();
     weights_.clear();
-    set_num_residuals(0);
   }
 
   void add(const SurfacePoint& source, const SurfacePoint& target, double weight) override {
     terms_.push_back(Kind::term(source, target));
     weights_.push_back(weight);
-    // Ceres reads num_residuals() at every evaluation (and rebuilds its
-    // program at every Solve), so the one block follows the round's size.
-    set_num_residuals(static_cast<int>(terms_.size()) * kRows);
   }
 
-  ceres::CostFunction& cost() noexcept override { return *this; }
-
-  bool Evaluate(double const* const* parameters, double* residuals,
-                double** jacobians) const override {
-    const double* x = parameters[0];
+  void evaluate(const double* x, double* f, double* jacobian) const noexcept override {
     const PoseRotation rot(x[2]);
-    double* jacobian = jacobians != nullptr ? jacobians[0] : nullptr;
-    double sum = 0.0;
+    const std::size_t n = terms_.size() * kRows + 1;  // column stride of the Jacobian
+    double rest = 0.0;  // sum_m w rho(s_m) - w rho'(s_m) s_m
     for (std::size_t m = 0; m < terms_.size(); ++m) {
-      double* r = residuals + m * kRows;
-      double* j = jacobian != nullptr ? jacobian + m * kRows * 3 : nullptr;
-      Kind::evaluate(terms_[m], x, rot, r, j);
+      double* r = f + m * kRows;
+      double j[kRows * 3];
+      Kind::evaluate(terms_[m], x, rot, r, jacobian != nullptr ? j : nullptr);
       const double s = squared<kRows>(r);
       double rho[3];
       weighted_rho(loss_kind_, loss_scale_, weights_[m], s, rho);
-      sum += rho[0];
-      correct<kRows>(s, rho, r, j);
+      rest += rho[0] - rho[1] * s;
+      correct<kRows>(s, rho, r, jacobian != nullptr ? j : nullptr);
+      if (jacobian == nullptr) continue;
+      for (int c = 0; c < 3; ++c) {
+        for (int row = 0; row < kRows; ++row) jacobian[c * n + m * kRows + row] = j[row * 3 + c];
+      }
     }
-    rho_sum_ = sum;
-    return true;
+    // Rounding can leave the rest a hair below 0 where it is 0 exactly
+    // (every residual in the quadratic region).
+    f[n - 1] = std::sqrt(std::max(rest, 0.0));
+    if (jacobian != nullptr) {
+      for (int c = 0; c < 3; ++c) jacobian[c * n + n - 1] = 0.0;
+    }
+  }
+
+  Start start(const double* x) const noexcept override {
+    const PoseRotation rot(x[2]);
+    Start out;
+    double sum = 0.0;
+    for (std::size_t m = 0; m < terms_.size(); ++m) {
+      double r[kRows];
+      Kind::evaluate(terms_[m], x, rot, r, nullptr);
+      const double s = squared<kRows>(r);
+      out.residuals_finite = out.residuals_finite && std::isfinite(s);
+      double rho[3];
+      weighted_rho(loss_kind_, loss_scale_, weights_[m], s, rho);
+      sum += rho[0];
+    }
+    out.cost = 0.5 * sum;
+    return out;
   }
 
   std::size_t count_within(const double* x, double limit2) const noexcept override {

@@ -31,7 +31,7 @@
 namespace bfar::odometry {
 
 // The arithmetic of the three residuals, shared by the cost classes below
-// and by the registration's one residual block over all correspondences
+// and by the registration's one function over all correspondences
 // (cost_model.hpp), so both compute the same bits. J is row-major, 3
 // columns; j may be null (residual only).
 

@@ -46,8 +46,8 @@
 //   process() throws InputError when the stamp is not after the previous
 //   scan's, plus what FeatureExtractor::extract throws (process(scan)); the
 //   state is unchanged after an exception.
-// - Allocation: buffers are reused from scan to scan; the Ceres problem of
-//   each registration round allocates internally.
+// - Allocation: buffers are reused from scan to scan; the registration's
+//   solver resizes its rows-long buffers when a round's size changes.
 // - Threads: an Odometry is not thread-safe (one per sequence).
 #pragma once
 
@@ -73,7 +73,7 @@ struct StageTimings {
   double points_ms = 0.0;       ///< detections to Cartesian points (likewise)
   double motion_comp_ms = 0.0;
   double surface_ms = 0.0;
-  double registration_ms = 0.0;  ///< association + Ceres, all rounds
+  double registration_ms = 0.0;  ///< association + solve, all rounds
   double total_ms = 0.0;         ///< all of the above plus bookkeeping
 
   /// Sums and means over scans (run reports, benchmarks).

@@ -1,8 +1,8 @@
 #include "bfar/odometry/registration.hpp"
 
-#include <ceres/problem.h>
-#include <ceres/solver.h>
+#include <ceres/tiny_solver.h>
 
+#include <Eigen/Core>
 #include <array>
 #include <cmath>
 
@@ -13,24 +13,6 @@ namespace {
 
 bool finite3(const double* x) noexcept {
   return std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2]);
-}
-
-ceres::Solver::Options solver_options() {
-  ceres::Solver::Options options;
-  options.linear_solver_type = ceres::DENSE_QR;
-  options.num_threads = 1;
-  options.logging_type = ceres::SILENT;
-  options.minimizer_progress_to_stdout = false;
-  return options;
-}
-
-ceres::Problem::Options problem_options() {
-  ceres::Problem::Options options;
-  // The cost and loss belong to the Workspace's CostModels.
-  options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  options.disable_all_safety_checks = true;
-  return options;
 }
 
 // Round 0 associates within the coarse gate (when it is wider).
@@ -60,21 +42,49 @@ std::string_view to_string(RegistrationStatus status) noexcept {
   return "?";
 }
 
-// What the steps keep from round to round and scan to scan: one Problem
-// for the Registration's lifetime, whose one parameter block is `x` and
-// whose one residual block is the current CostModel's (re-added only when
-// the cost kind changes). Members are destroyed in reverse order: the
-// problem before the cost and loss it points to.
+// What the steps keep from round to round and scan to scan: one CostModel
+// per cost kind and the solver, whose buffers follow the round's rows.
 struct Registration::Workspace {
+  // The round's CostModel as the function TinySolver minimises (0.5 |f|^2;
+  // cost_model.hpp). Always true: TinySolver's Update() returns on false
+  // before it recomputes its cost, and would go on with the last one; a row
+  // that is not finite makes the cost NaN instead, and a step to such a
+  // pose is rejected.
+  //
+  // Ceres stops when a step changes the cost by less than
+  // function_tolerance times the cost at the current pose; TinySolver's
+  // test is absolute. TinySolver evaluates the Jacobian at the start and
+  // at every pose it accepts, before it tries the next step from there, so
+  // each such evaluation sets the absolute tolerance from the cost there:
+  // Ceres' rule (times 2: TinySolver compares changes of |f|^2).
+  struct RobustRows {
+    using Scalar = double;
+    enum { NUM_RESIDUALS = Eigen::Dynamic, NUM_PARAMETERS = 3 };
+    const CostModel* model = nullptr;
+    double relative_tolerance = 0.0;
+    double* absolute_tolerance = nullptr;  ///< the solver's options.function_tolerance
+    double* accepted = nullptr;  ///< the last pose evaluated with its Jacobian, and its cost
+    bool operator()(const double* x, double* f, double* jacobian) const {
+      model->evaluate(x, f, jacobian);
+      if (jacobian != nullptr) {
+        const Eigen::Map<const Eigen::VectorXd> rows(f, model->rows());
+        const double norm2 = rows.squaredNorm();
+        *absolute_tolerance = relative_tolerance * norm2;
+        accepted[0] = x[0];
+        accepted[1] = x[1];
+        accepted[2] = x[2];
+        accepted[3] = 0.5 * norm2;
+      }
+      return true;
+    }
+    int NumResiduals() const { return model->rows(); }
+  };
+  using Solver = ceres::TinySolver<RobustRows>;
+
   std::array<std::unique_ptr<CostModel>, 3> models;  ///< by CostKind, made on first use
   CostModel* model = nullptr;                        ///< that of the current align()
-  ceres::Solver::Options solver = solver_options();
-  double x[3] = {0.0, 0.0, 0.0};  ///< the pose being solved for (t_x, t_y, theta)
-  ceres::Problem problem{problem_options()};
-  ceres::ResidualBlockId block = nullptr;  ///< of `block_model`
-  CostModel* block_model = nullptr;
-
-  Workspace() { problem.AddParameterBlock(x, 3); }
+  Solver solver;
+  Solver::Parameters x = Solver::Parameters::Zero();  ///< the pose (t_x, t_y, theta)
 
   CostModel& model_of(CostKind kind) {
     auto& slot = models[static_cast<std::size_t>(kind)];
@@ -100,29 +110,50 @@ void Registration::build(std::span<const SurfacePoint> source, const KeyframeWin
   for (const Correspondence& match : matches_) {
     model.add(source[match.source], window[match.keyframe].points[match.target], match.weight);
   }
-  if (ws.block_model != &model) {
-    if (ws.block != nullptr) ws.problem.RemoveResidualBlock(ws.block);
-    ws.block = ws.problem.AddResidualBlock(&model.cost(), &model.loss(), ws.x);
-    ws.block_model = &model;
-  }
 }
 
-Registration::SolveEnd Registration::solve(int round, double* x, RegistrationResult& result) {
+// Levenberg-Marquardt from x (TinySolver), stopping as Ceres does (see
+// RobustRows).
+Registration::SolveEnd Registration::solve(int round, double* x, RegistrationResult& result,
+                                           const RegistrationSettings& settings) {
   Workspace& ws = *workspace_;
-  ceres::Solver::Summary summary;
-  ceres::Solve(ws.solver, &ws.problem, &summary);  // updates x, the problem's block
-  result.iterations += summary.num_successful_steps + summary.num_unsuccessful_steps;
-  if (round == 0) result.initial_cost = summary.initial_cost;
-  result.final_cost = summary.final_cost;
-  if (summary.termination_type == ceres::FAILURE) {
+  const CostModel::Start start = ws.model->start(x);
+  if (!start.residuals_finite) {
     result.status = RegistrationStatus::solver_failed;
     return SolveEnd::failed;
   }
-  if (!finite3(x) || !std::isfinite(summary.final_cost)) {
+  if (!std::isfinite(start.cost)) {  // finite residuals, a loss that is not
     result.status = RegistrationStatus::non_finite;
     return SolveEnd::failed;
   }
-  return summary.termination_type == ceres::CONVERGENCE ? SolveEnd::converged : SolveEnd::stopped;
+  // TinySolver counts the start as iteration 0 and stops before the
+  // max_num_iterations-th: max_iterations steps, as Ceres takes.
+  ws.solver.options.max_num_iterations = settings.max_iterations + 1;
+  ws.x = Workspace::Solver::Parameters(x[0], x[1], x[2]);
+  double accepted[4] = {x[0], x[1], x[2], start.cost};
+  const Workspace::RobustRows function{ws.model, settings.solver_function_tolerance,
+                                       &ws.solver.options.function_tolerance, accepted};
+  const Workspace::Solver::Summary& summary = ws.solver.Solve(function, &ws.x);
+  double final_cost = summary.final_cost;
+  // Ceres ends on the tolerance at the pose the step was tried from;
+  // TinySolver moves on to the step's pose first.
+  if (summary.status == Workspace::Solver::COST_CHANGE_TOO_SMALL) {
+    ws.x = Workspace::Solver::Parameters(accepted[0], accepted[1], accepted[2]);
+    final_cost = accepted[3];
+  }
+  // Steps taken (the last loop pass of a run to the limit takes none).
+  const bool at_limit = summary.status == Workspace::Solver::HIT_MAX_ITERATIONS;
+  result.iterations += at_limit ? summary.iterations - 1 : summary.iterations;
+  if (round == 0) result.initial_cost = summary.initial_cost;
+  result.final_cost = final_cost;
+  if (!finite3(ws.x.data()) || !std::isfinite(final_cost)) {
+    result.status = RegistrationStatus::non_finite;
+    return SolveEnd::failed;
+  }
+  x[0] = ws.x[0];
+  x[1] = ws.x[1];
+  x[2] = ws.x[2];
+  return at_limit ? SolveEnd::stopped : SolveEnd::converged;
 }
 
 // Inliers: final residuals inside the loss's quadratic region.
@@ -148,10 +179,7 @@ RegistrationResult Registration::align(std::span<const SurfacePoint> source,
   }
   Workspace& ws = *workspace_;
   ws.model = &ws.model_of(settings.cost);
-  ws.solver.max_num_iterations = settings.max_iterations;
-  ws.solver.function_tolerance = settings.solver_function_tolerance;
-
-  double* x = ws.x;
+  double x[3];
   x[0] = guess.x;
   x[1] = guess.y;
   x[2] = guess.yaw;
@@ -169,9 +197,9 @@ RegistrationResult Registration::align(std::span<const SurfacePoint> source,
       return result;
     }
     build(source, window, settings);
-    const SolveEnd end = solve(round, x, result);
+    const SolveEnd end = solve(round, x, result, settings);
     if (end == SolveEnd::failed) return result;
-    converged = end == SolveEnd::converged;  // Ceres' verdict on the last round
+    converged = end == SolveEnd::converged;  // the solver's verdict on the last round
     if (!coarse && settled(before, x, settings)) {
       converged = true;
       break;

@@ -1,5 +1,6 @@
 // One-to-many registration of a scan's surface points against the keyframe
-// window with Ceres (CFEAR §III-D; docs/architecture.md, *Data flow*).
+// window with Ceres' TinySolver (CFEAR §III-D; docs/architecture.md,
+// *Registration*).
 //
 // Round k (k = 0 .. max_rounds-1), from the current estimate T = T_{world<-scan},
 // in four steps:
@@ -9,36 +10,37 @@
 //     R n_i . n_j >= cos(normal gate), through the keyframe's NearestGrid;
 //     D = association_distance_m, times coarse_association_factor in round
 //     0 (coarse to fine).
-//  2. build: the Ceres problem of min_T sum_ij w_ij rho(|r_ij(T)|^2) as ONE
-//     residual block over all correspondences in association order, with
-//     the configured cost (its CostModel, cost_model.hpp, which applies the
-//     loss and residual weights w_ij per correspondence exactly as Ceres
-//     applies a LossFunction per block: the same problem, bit for bit, as
-//     one block per correspondence, at a fraction of the bookkeeping).
-//  3. solve: a few Levenberg-Marquardt iterations (DENSE_QR on the
-//     rows x 3 Jacobian, one thread: deterministic; stopping when the cost
-//     changes by less than solver_function_tolerance). Stop when a fine
-//     round (one with D unscaled) moved T by less than round_tolerance_m
-//     and round_tolerance_rad: the associations are a fixed point.
+//  2. build: min_T sum_ij w_ij rho(|r_ij(T)|^2) as ONE function of the pose
+//     over all correspondences in association order, with the configured
+//     cost (its CostModel, cost_model.hpp: the rows and Jacobian Ceres
+//     assembles for one LossFunction per correspondence, plus one row that
+//     completes its cost).
+//  3. solve: a few Levenberg-Marquardt iterations (ceres::TinySolver: the
+//     3 x 3 normal equations, one thread: deterministic; stopping as Ceres
+//     does, at the pose a step was tried from when it changes the cost by
+//     less than solver_function_tolerance times the cost there). Stop when
+//     a fine round (one with D unscaled) moved T by less than
+//     round_tolerance_m and round_tolerance_rad: the associations are a
+//     fixed point.
 //  4. evaluate (after the last round): the inliers of the final association.
-// The result has converged when the rounds settled as in 3, or when Ceres
-// reported CONVERGENCE in the last round. Otherwise, or with fewer than
-// min_correspondences in any round, a Ceres failure, or a non-finite pose,
-// `converged` is false, `status` says why, and `pose` is the initial guess.
+// The result has converged when the rounds settled as in 3, or when the
+// solver stopped on a tolerance (not the iteration limit) in the last
+// round. Otherwise, or with fewer than min_correspondences in any round, a
+// residual that is not finite at a round's start, or a non-finite pose or
+// cost, `converged` is false, `status` says why, and `pose` is the guess.
 //
-// Diagnostics: rounds and total Ceres iterations, correspondences of the
-// final association, inliers among them (final residual norm <=
-// loss_scale: inside the loss's quadratic region; for loss none, all),
-// Ceres' initial cost of the first round and final cost of the last (0.5
-// sum w rho, in the units of the cost).
+// Diagnostics: rounds and total solver steps, correspondences of the final
+// association, inliers among them (final residual norm <= loss_scale:
+// inside the loss's quadratic region; for loss none, all), the cost at the
+// start of the first round and the end of the last (0.5 sum w rho, in the
+// units of the cost).
 //
 // Contract: no exceptions for any input (failures are statuses). Allocation:
-// the association, the residual block's buffers and the ceres::Problem
-// (one parameter block, one residual block) live as long as the
-// Registration and stop growing once warm; what remains per round is
-// ceres::Solve's own (its program copy, evaluator and linear solver: a
-// count independent of the number of correspondences, tests/odometry/
-// registration_alloc_test.cpp). Threads: a Registration is not thread-safe.
+// the association, the CostModel's buffers and the solver live as long as
+// the Registration and stop growing once warm; what remains is the solver
+// resizing its three rows-long buffers when a round has another number of
+// rows than the one before (tests/odometry/registration_alloc_test.cpp).
+// Threads: a Registration is not thread-safe.
 #pragma once
 
 #include <cstddef>
@@ -56,12 +58,12 @@
 namespace bfar::odometry {
 
 enum class RegistrationStatus {
-  converged,                ///< settled or Ceres CONVERGENCE
+  converged,                ///< settled, or the solver stopped on a tolerance
   not_converged,            ///< neither within max_rounds / max_iterations
   no_keyframes,             ///< nothing to register against
   too_few_surface_points,   ///< fewer than min_surface_points in the scan
   too_few_correspondences,  ///< fewer than min_correspondences in a round
-  solver_failed,            ///< Ceres returned FAILURE
+  solver_failed,            ///< a residual was not finite at a round's start
   non_finite,               ///< the solution or its cost was NaN / infinite
 };
 
@@ -98,11 +100,12 @@ class Registration {
   // The steps of one round after associate() (see the file comment).
   void build(std::span<const SurfacePoint> source, const KeyframeWindow& window,
              const RegistrationSettings& settings);
-  /// How solve() ended a round: Ceres failed (FAILURE, or a non-finite
-  /// pose or cost; result.status says which), reported CONVERGENCE, or
-  /// stopped otherwise (iteration limit).
+  /// How solve() ended a round: failed (a residual not finite at the
+  /// start, or a non-finite pose or cost; result.status says which),
+  /// stopped on a tolerance (converged), or at the iteration limit.
   enum class SolveEnd { failed, converged, stopped };
-  SolveEnd solve(int round, double* x, RegistrationResult& result);
+  SolveEnd solve(int round, double* x, RegistrationResult& result,
+                 const RegistrationSettings& settings);
   std::size_t count_inliers(const double* x, const RegistrationSettings& settings) const;
 
   std::vector<Correspondence> matches_;

@@ -1,7 +1,8 @@
 // WeightedLoss: a robust loss times a residual weight, w * rho(s), as one
 // ceres::LossFunction whose kind, scale and weight can be changed; and
 // weighted_rho(), its arithmetic, which the registration applies per
-// correspondence inside its one residual block (cost_model.hpp).
+// correspondence in its one function over all correspondences
+// (cost_model.hpp).
 //
 // With s = |r|^2 and a = scale (Huber/Cauchy, a about 0.1, as CFEAR uses):
 //   none    rho = s
@@ -26,7 +27,7 @@
 namespace bfar::odometry {
 
 /// (w rho(s), w rho'(s), w rho''(s)) of `kind` with scale a = `scale`: the
-/// one definition WeightedLoss and the registration's block over all
+/// one definition WeightedLoss and the registration's function over all
 /// correspondences (cost_model.hpp) both evaluate. Inline: it runs once per
 /// correspondence and evaluation.
 inline void weighted_rho(LossKind kind, double scale, double weight, double s,

@@ -4,10 +4,12 @@
 //    NearestGrid, and the build of the one residual block (CostModel):
 //    nothing, for any pose and any number of correspondences up to the
 //    largest seen;
-//  - a whole align(): only what ceres::Solve allocates for itself (its
-//    program, evaluator and linear solver, per round and iteration), the
-//    same count whatever the number of correspondences. One residual block
-//    per correspondence allocated about one block per correspondence.
+//  - a whole align(): nothing, for any number of correspondences, once a
+//    round of that size has run (the solver resizes its rows-long buffers
+//    only when a round has another size than the one before). With
+//    ceres::Solve it allocated 98 times a round (its program, evaluator and
+//    linear solver); with one residual block per correspondence, about one
+//    block per correspondence.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -68,7 +70,7 @@ long long align_allocations(Registration& registration, std::span<const SurfaceP
   settings.max_rounds = 1;
   settings.coarse_association_factor = 1.0;
   settings.max_iterations = 3;
-  settings.solver_function_tolerance = 1e-15;  // never CONVERGENCE: all 3 iterations
+  settings.solver_function_tolerance = 1e-15;  // no tolerance stop: all 3 iterations
   const io::Pose2 guess{-0.4, 0.3, 1.0 * kRadPerDeg};
   registration.align(source, window, guess, settings);  // warm
   const long long before = allocations();
@@ -90,9 +92,9 @@ TEST(RegistrationAllocation, AlignAllocatesTheSameForAnyNumberOfCorrespondences)
   const long long quarter =
       align_allocations(registration, std::span(scene.source).first(scene.source.size() / 4),
                         scene.window, iterations_quarter);
-  ASSERT_EQ(iterations_all, iterations_quarter);  // the same Ceres work
-  EXPECT_EQ(all, quarter);
-  EXPECT_LT(all, 400);  // Ceres' own: 98 with Ceres 2.1 (one Solve, 3 iterations)
+  ASSERT_EQ(iterations_all, iterations_quarter);  // the same solver work
+  EXPECT_EQ(all, 0);
+  EXPECT_EQ(quarter, 0);
   RecordProperty("allocations_per_align", static_cast<int>(all));
 }
 

@@ -1,14 +1,18 @@
-// Registration (odometry/registration.hpp) as Ceres sees it: the one
-// residual block over all correspondences (cost_model.hpp) against the
-// formulation it replaced, one block per correspondence with a WeightedLoss
-// each, compared bit for bit (cost, residuals, Jacobian, the solved pose);
-// and the statuses a failed solve reports (not_converged, solver_failed,
+// Registration (odometry/registration.hpp) against Ceres' own formulation,
+// the textbook problem of one residual block per correspondence with a
+// WeightedLoss each: the rows of the one function over all correspondences
+// (cost_model.hpp) are the rows and Jacobian Ceres assembles for it, bit for
+// bit, plus one row that completes its cost, so that cost and gradient
+// match; TinySolver on them reaches the minimum ceres::Solve finds; and the
+// statuses a failed solve reports (not_converged, solver_failed,
 // non_finite), each with the guess as the pose.
 #include <gtest/gtest.h>
 
 #include <ceres/problem.h>
 #include <ceres/solver.h>
+#include <ceres/tiny_solver.h>
 
+#include <Eigen/Core>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -37,21 +41,9 @@ ceres::Problem::Options unowned() {
   return options;
 }
 
-// The registration's solver (registration.cpp) with the default settings.
-ceres::Solver::Options registration_solver() {
-  const RegistrationSettings s;
-  ceres::Solver::Options options;
-  options.linear_solver_type = ceres::DENSE_QR;
-  options.num_threads = 1;
-  options.logging_type = ceres::SILENT;
-  options.max_num_iterations = s.max_iterations;
-  options.function_tolerance = s.solver_function_tolerance;
-  return options;
-}
-
-// The formulation registration used before: one residual block per
-// correspondence, its own cost object, and a WeightedLoss unless the loss
-// is none and the weights uniform.
+// The textbook formulation: one residual block per correspondence, its own
+// cost object, and a WeightedLoss unless the loss is none and the weights
+// uniform.
 class PerCorrespondenceProblem {
  public:
   PerCorrespondenceProblem(CostKind kind, LossKind loss, bool uniform, double* x,
@@ -88,37 +80,26 @@ class PerCorrespondenceProblem {
   ceres::Problem problem_;
 };
 
-struct Evaluation {
-  double cost = 0.0;
-  std::vector<double> residuals, gradient;
-  ceres::CRSMatrix jacobian;
+// The model as TinySolver's function (as registration.cpp hands it over).
+struct Rows {
+  using Scalar = double;
+  enum { NUM_RESIDUALS = Eigen::Dynamic, NUM_PARAMETERS = 3 };
+  const CostModel* model = nullptr;
+  bool operator()(const double* x, double* f, double* j) const {
+    model->evaluate(x, f, j);
+    return true;
+  }
+  int NumResiduals() const { return model->rows(); }
 };
 
-Evaluation evaluate(ceres::Problem& problem) {
-  Evaluation e;
-  EXPECT_TRUE(problem.Evaluate(ceres::Problem::EvaluateOptions(), &e.cost, &e.residuals,
-                               &e.gradient, &e.jacobian));
-  return e;
+bool near(double a, double b, double relative) {
+  return std::abs(a - b) <= relative * (1.0 + std::abs(b));
 }
 
-// Same bits: EXPECT_EQ on doubles is exact.
-void expect_same(const Evaluation& a, const Evaluation& b, const std::string& what) {
-  EXPECT_EQ(a.cost, b.cost) << what;
-  ASSERT_EQ(a.residuals.size(), b.residuals.size()) << what;
-  for (std::size_t i = 0; i < a.residuals.size(); ++i) {
-    ASSERT_EQ(a.residuals[i], b.residuals[i]) << what << " row " << i;
-  }
-  ASSERT_EQ(a.jacobian.values.size(), b.jacobian.values.size()) << what;
-  for (std::size_t i = 0; i < a.jacobian.values.size(); ++i) {
-    ASSERT_EQ(a.jacobian.values[i], b.jacobian.values[i]) << what << " entry " << i;
-  }
-  // Ceres sums the gradient per block: another order, so only near.
-  for (int k = 0; k < 3; ++k) {
-    EXPECT_NEAR(a.gradient[k], b.gradient[k], 1e-12 * (1.0 + std::abs(b.gradient[k]))) << what;
-  }
-}
-
-TEST(Registration, OneBlockIsBitForBitTheProblemOfOneBlockPerCorrespondence) {
+// Every cost, loss and weighting on the associations of a round started
+// off the truth (residuals on both sides of the Huber knee).
+template <class Check>
+void for_every_problem(Check check) {
   test::RegistrationScene scene;
   ASSERT_NO_FATAL_FAILURE(test::make_registration_scene(kTruth, scene));
   for (const CostKind kind : {CostKind::p2l, CostKind::p2p, CostKind::p2d}) {
@@ -132,57 +113,111 @@ TEST(Registration, OneBlockIsBitForBitTheProblemOfOneBlockPerCorrespondence) {
         settings.cost = kind;
         settings.loss = loss;
         settings.weighting = weighting;
-        // The associations of a round started from a guess off the truth
-        // (residuals on both sides of the Huber knee).
         Registration registration;
         registration.align(scene.source, scene.window, io::Pose2{0.2, -0.1, 1.0 * kRadPerDeg},
                            settings);
         const std::span<const Correspondence> matches = registration.correspondences();
         ASSERT_GT(matches.size(), 100u) << what;
-
-        double x_ref[3] = {0.1, 0.05, -0.5 * kRadPerDeg};
-        double x_one[3] = {x_ref[0], x_ref[1], x_ref[2]};
-        PerCorrespondenceProblem reference(kind, loss, weighting == ResidualWeighting::uniform,
-                                           x_ref, matches, scene.source, scene.window);
         const std::unique_ptr<CostModel> model = make_cost_model(kind);
         model->clear(loss, settings.loss_scale);
         for (const Correspondence& m : matches) {
           model->add(scene.source[m.source], scene.window[m.keyframe].points[m.target], m.weight);
         }
-        ceres::Problem one(unowned());
-        one.AddResidualBlock(&model->cost(), &model->loss(), x_one);
-        expect_same(evaluate(one), evaluate(reference.problem()), what);
-
-        ceres::Solver::Summary s_ref, s_one;
-        ceres::Solve(registration_solver(), &reference.problem(), &s_ref);
-        ceres::Solve(registration_solver(), &one, &s_one);
-        for (int k = 0; k < 3; ++k) EXPECT_EQ(x_one[k], x_ref[k]) << what << " x[" << k << "]";
-        EXPECT_EQ(s_one.initial_cost, s_ref.initial_cost) << what;
-        EXPECT_EQ(s_one.final_cost, s_ref.final_cost) << what;
-        EXPECT_EQ(s_one.num_successful_steps, s_ref.num_successful_steps) << what;
-        EXPECT_EQ(s_one.num_unsuccessful_steps, s_ref.num_unsuccessful_steps) << what;
-        EXPECT_EQ(s_one.termination_type, s_ref.termination_type) << what;
-        // The solved pose moved: the comparison is not of two untouched guesses.
-        EXPECT_GT(std::hypot(x_one[0] - 0.1, x_one[1] - 0.05), 1e-3) << what;
-
-        // Inliers as registration counts them: |r|^2 <= scale^2 at the solution.
-        std::size_t within = 0;
-        const double* blocks[] = {x_one};
-        for (const Correspondence& m : matches) {
-          const SurfacePoint& p = scene.source[m.source];
-          const SurfacePoint& q = scene.window[m.keyframe].points[m.target];
-          double r[2] = {0.0, 0.0};
-          if (kind == CostKind::p2l) PointToLineCost(p.mean, q.mean, q.normal).Evaluate(blocks, r, nullptr);
-          if (kind == CostKind::p2p) PointToPointCost(p.mean, q.mean).Evaluate(blocks, r, nullptr);
-          if (kind == CostKind::p2d) {
-            PointToDistributionCost(p.mean, q.mean, q.sqrt_info).Evaluate(blocks, r, nullptr);
-          }
-          if (r[0] * r[0] + r[1] * r[1] <= 0.01) ++within;
-        }
-        EXPECT_EQ(model->count_within(x_one, 0.01), within) << what;
+        double x_ref[3] = {0.1, 0.05, -0.5 * kRadPerDeg};
+        PerCorrespondenceProblem reference(kind, loss, weighting == ResidualWeighting::uniform,
+                                           x_ref, matches, scene.source, scene.window);
+        check(what, kind, *model, reference.problem(), x_ref, matches, scene);
       }
     }
   }
+}
+
+TEST(Registration, RowsAreCeresRowsPlusOneForTheCostAndGiveItsGradient) {
+  for_every_problem([](const std::string& what, CostKind, const CostModel& model,
+                       ceres::Problem& reference, const double* x,
+                       std::span<const Correspondence>, const test::RegistrationScene&) {
+    double cost = 0.0;
+    std::vector<double> residuals, gradient;
+    ceres::CRSMatrix crs;
+    ASSERT_TRUE(reference.Evaluate(ceres::Problem::EvaluateOptions(), &cost, &residuals,
+                                   &gradient, &crs));
+    const int n = model.rows();
+    ASSERT_EQ(static_cast<std::size_t>(n), residuals.size() + 1) << what;
+    ASSERT_EQ(crs.num_cols, 3) << what;
+    std::vector<double> f(n), jacobian(3 * static_cast<std::size_t>(n));
+    model.evaluate(x, f.data(), jacobian.data());
+    // The rows Ceres assembles, bit for bit (EXPECT_EQ on doubles is exact).
+    for (int i = 0; i + 1 < n; ++i) {
+      ASSERT_EQ(f[i], residuals[i]) << what << " row " << i;
+      for (int c = 0; c < 3; ++c) {
+        ASSERT_EQ(jacobian[c * n + i], crs.values[3 * i + c]) << what << " row " << i;
+      }
+    }
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(jacobian[c * n + n - 1], 0.0) << what;
+    // The last row completes Ceres' cost (0 without a loss).
+    double half_norm = 0.0;
+    for (const double v : f) half_norm += 0.5 * v * v;
+    EXPECT_TRUE(near(half_norm, cost, 1e-12)) << what << ": " << half_norm << " vs " << cost;
+    EXPECT_TRUE(near(model.start(x).cost, cost, 1e-12)) << what;
+    EXPECT_TRUE(model.start(x).residuals_finite) << what;
+    // J^T f is Ceres' gradient (summed in another order: near, not equal).
+    for (int c = 0; c < 3; ++c) {
+      double g = 0.0;
+      for (int i = 0; i < n; ++i) g += jacobian[c * n + i] * f[i];
+      EXPECT_TRUE(near(g, gradient[c], 1e-12)) << what << " gradient " << c << ": " << g
+                                               << " vs " << gradient[c];
+    }
+  });
+}
+
+TEST(Registration, TinySolverOnTheRowsReachesTheMinimumCeresSolveFinds) {
+  for_every_problem([](const std::string& what, CostKind kind, const CostModel& model,
+                       ceres::Problem& reference, double* x_ref,
+                       std::span<const Correspondence> matches,
+                       const test::RegistrationScene& scene) {
+    const double start[3] = {x_ref[0], x_ref[1], x_ref[2]};
+    ceres::Solver::Options options;
+    options.linear_solver_type = ceres::DENSE_QR;
+    options.logging_type = ceres::SILENT;
+    options.max_num_iterations = 200;
+    options.function_tolerance = 1e-15;
+    options.gradient_tolerance = 1e-15;
+    options.parameter_tolerance = 1e-15;
+    ceres::Solver::Summary summary;
+    ceres::Solve(options, &reference, &summary);
+    ASSERT_TRUE(summary.IsSolutionUsable()) << what;
+
+    ceres::TinySolver<Rows> tiny;
+    tiny.options.max_num_iterations = 200;
+    tiny.options.function_tolerance = 1e-20;
+    tiny.options.gradient_tolerance = 1e-15;
+    tiny.options.parameter_tolerance = 1e-15;
+    Eigen::Vector3d x(start[0], start[1], start[2]);
+    const auto& tiny_summary = tiny.Solve(Rows{&model}, &x);
+    EXPECT_NE(tiny_summary.status, decltype(tiny)::HIT_MAX_ITERATIONS) << what;
+    EXPECT_NEAR(x[0], x_ref[0], 1e-7) << what;
+    EXPECT_NEAR(x[1], x_ref[1], 1e-7) << what;
+    EXPECT_NEAR(x[2], x_ref[2], 1e-8) << what;
+    EXPECT_TRUE(near(tiny_summary.final_cost, summary.final_cost, 1e-9)) << what;
+    // The solved pose moved: the comparison is not of two untouched guesses.
+    EXPECT_GT(std::hypot(x[0] - start[0], x[1] - start[1]), 1e-3) << what;
+
+    // Inliers as registration counts them: |r|^2 <= scale^2 at the solution.
+    std::size_t within = 0;
+    const double* blocks[] = {x.data()};
+    for (const Correspondence& m : matches) {
+      const SurfacePoint& p = scene.source[m.source];
+      const SurfacePoint& q = scene.window[m.keyframe].points[m.target];
+      double r[2] = {0.0, 0.0};
+      if (kind == CostKind::p2l) PointToLineCost(p.mean, q.mean, q.normal).Evaluate(blocks, r, nullptr);
+      if (kind == CostKind::p2p) PointToPointCost(p.mean, q.mean).Evaluate(blocks, r, nullptr);
+      if (kind == CostKind::p2d) {
+        PointToDistributionCost(p.mean, q.mean, q.sqrt_info).Evaluate(blocks, r, nullptr);
+      }
+      if (r[0] * r[0] + r[1] * r[1] <= 0.01) ++within;
+    }
+    EXPECT_EQ(model.count_within(x.data(), 0.01), within) << what;
+  });
 }
 
 TEST(Registration, StopsWithNotConvergedWhenRoundsAndIterationsRunOut) {
@@ -197,7 +232,7 @@ TEST(Registration, StopsWithNotConvergedWhenRoundsAndIterationsRunOut) {
   EXPECT_FALSE(r.converged);
   EXPECT_EQ(r.status, RegistrationStatus::not_converged);
   EXPECT_EQ(r.rounds, 1);
-  EXPECT_LE(r.iterations, 2);  // Ceres' one iteration (steps counted with iteration 0)
+  EXPECT_EQ(r.iterations, 1);  // the one step allowed
   EXPECT_EQ(r.pose.x, guess.x);
   EXPECT_EQ(r.pose.y, guess.y);
   EXPECT_EQ(r.pose.yaw, guess.yaw);
@@ -212,8 +247,8 @@ TEST(Registration, ReportsSolverFailedWhenTheResidualsAreNotFinite) {
   test::RegistrationScene scene;
   ASSERT_NO_FATAL_FAILURE(test::make_registration_scene(kTruth, scene));
   // A keyframe whose normals are NaN: the normal gate lets them through (a
-  // NaN comparison is false), and every P2L residual n^T d is NaN, so Ceres
-  // cannot evaluate the first point and returns FAILURE.
+  // NaN comparison is false), and every P2L residual n^T d is NaN, so the
+  // round cannot start.
   std::vector<SurfacePoint> broken(scene.window.latest().points);
   for (SurfacePoint& p : broken) p.normal.setConstant(std::numeric_limits<double>::quiet_NaN());
   KeyframeWindow window(1, 3.0);
@@ -233,13 +268,12 @@ TEST(Registration, ReportsSolverFailedWhenTheResidualsAreNotFinite) {
 TEST(Registration, ReportsNonFiniteWhenTheCostIsNot) {
   test::RegistrationScene scene;
   ASSERT_NO_FATAL_FAILURE(test::make_registration_scene(kTruth, scene));
-  // A Cauchy loss of infinite scale (the config would refuse it; align()
-  // takes settings as given): rho = inf * log(1) = NaN for every residual,
-  // while residuals and Jacobians stay finite, so Ceres runs and ends on a
-  // NaN cost.
+  // A Cauchy loss of scale 0 (the config would refuse it; align() takes
+  // settings as given): rho = 0 * log(inf) = NaN for every residual, while
+  // the plain residuals stay finite: the round's cost is NaN.
   RegistrationSettings settings;
   settings.loss = LossKind::cauchy;
-  settings.loss_scale = std::numeric_limits<double>::infinity();
+  settings.loss_scale = 0.0;
   const io::Pose2 guess{0.3, -0.2, 2.0 * kRadPerDeg};
   Registration registration;
   const RegistrationResult r = registration.align(scene.source, scene.window, guess, settings);
