@@ -64,15 +64,15 @@ struct Registration::Workspace {
     double relative_tolerance = 0.0;
     double* absolute_tolerance = nullptr;  ///< the solver's options.function_tolerance
     double* accepted = nullptr;  ///< the last pose evaluated with its Jacobian, and its cost
-    bool operator()(const double* x, double* f, double* jacobian) const {
-      model->evaluate(x, f, jacobian);
+    bool operator()(const double* at, double* f, double* jacobian) const {
+      model->evaluate(at, f, jacobian);
       if (jacobian != nullptr) {
         const Eigen::Map<const Eigen::VectorXd> rows(f, model->rows());
         const double norm2 = rows.squaredNorm();
         *absolute_tolerance = relative_tolerance * norm2;
-        accepted[0] = x[0];
-        accepted[1] = x[1];
-        accepted[2] = x[2];
+        accepted[0] = at[0];
+        accepted[1] = at[1];
+        accepted[2] = at[2];
         accepted[3] = 0.5 * norm2;
       }
       return true;
