@@ -123,8 +123,8 @@ class FoldedCostModel final : public CostModel {
         for (int row = 0; row < kRows; ++row) jacobian[c * n + m * kRows + row] = j[row * 3 + c];
       }
     }
-    // Rounding can leave the rest a hair below 0 where it is 0 exactly
-    // (every residual in the quadratic region).
+    // Rounding can leave the rest a hair below 0 where it is 0 or tiny
+    // (residuals in or near the loss's quadratic region); NaN stays NaN.
     f[n - 1] = std::sqrt(std::max(rest, 0.0));
     if (jacobian != nullptr) {
       for (int c = 0; c < 3; ++c) jacobian[c * n + n - 1] = 0.0;

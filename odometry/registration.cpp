@@ -56,7 +56,9 @@ struct Registration::Workspace {
   // test is absolute. TinySolver evaluates the Jacobian at the start and
   // at every pose it accepts, before it tries the next step from there, so
   // each such evaluation sets the absolute tolerance from the cost there:
-  // Ceres' rule (times 2: TinySolver compares changes of |f|^2).
+  // Ceres' rule (times 2: TinySolver compares changes of |f|^2). It also
+  // keeps that pose and its cost in `accepted`: Ceres ends on the tolerance
+  // there, not at the step's pose (solve()).
   struct RobustRows {
     using Scalar = double;
     enum { NUM_RESIDUALS = Eigen::Dynamic, NUM_PARAMETERS = 3 };
@@ -141,9 +143,9 @@ Registration::SolveEnd Registration::solve(int round, double* x, RegistrationRes
     ws.x = Workspace::Solver::Parameters(accepted[0], accepted[1], accepted[2]);
     final_cost = accepted[3];
   }
-  // Steps taken (the last loop pass of a run to the limit takes none).
+  // Counted as Ceres counted them (its iteration 0, the start, included).
   const bool at_limit = summary.status == Workspace::Solver::HIT_MAX_ITERATIONS;
-  result.iterations += at_limit ? summary.iterations - 1 : summary.iterations;
+  result.iterations += summary.iterations;
   if (round == 0) result.initial_cost = summary.initial_cost;
   result.final_cost = final_cost;
   if (!finite3(ws.x.data()) || !std::isfinite(final_cost)) {

@@ -29,7 +29,8 @@
 // residual that is not finite at a round's start, or a non-finite pose or
 // cost, `converged` is false, `status` says why, and `pose` is the guess.
 //
-// Diagnostics: rounds and total solver steps, correspondences of the final
+// Diagnostics: rounds and total solver iterations (counted as Ceres counts
+// them: each round's start and its steps), correspondences of the final
 // association, inliers among them (final residual norm <= loss_scale:
 // inside the loss's quadratic region; for loss none, all), the cost at the
 // start of the first round and the end of the last (0.5 sum w rho, in the

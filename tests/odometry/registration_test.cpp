@@ -3,9 +3,10 @@
 // WeightedLoss each: the rows of the one function over all correspondences
 // (cost_model.hpp) are the rows and Jacobian Ceres assembles for it, bit for
 // bit, plus one row that completes its cost, so that cost and gradient
-// match; TinySolver on them reaches the minimum ceres::Solve finds; and the
-// statuses a failed solve reports (not_converged, solver_failed,
-// non_finite), each with the guess as the pose.
+// match; TinySolver on them reaches the minimum ceres::Solve finds, and one
+// round stops where ceres::Solve stops; and the statuses a failed solve
+// reports (not_converged, solver_failed, non_finite), each with the guess as
+// the pose.
 #include <gtest/gtest.h>
 
 #include <ceres/problem.h>
@@ -220,6 +221,54 @@ TEST(Registration, TinySolverOnTheRowsReachesTheMinimumCeresSolveFinds) {
   });
 }
 
+// One round with the default tolerance and iteration limit stops where
+// ceres::Solve stops on the textbook problem of the same associations: at the
+// same iteration (Ceres' relative cost-change test) and at the pose the last
+// step was tried from (Ceres keeps it; TinySolver alone would take the
+// step, about 1e-4 m further).
+TEST(Registration, OneRoundStopsWhereCeresSolveStops) {
+  test::RegistrationScene scene;
+  ASSERT_NO_FATAL_FAILURE(test::make_registration_scene(kTruth, scene));
+  int compared = 0;
+  for (const CostKind kind : {CostKind::p2l, CostKind::p2p, CostKind::p2d}) {
+    for (const LossKind loss : {LossKind::none, LossKind::huber, LossKind::cauchy}) {
+      const std::string what = std::string(to_string(kind)) + "/" + std::string(to_string(loss));
+      RegistrationSettings settings;
+      settings.cost = kind;
+      settings.loss = loss;
+      settings.weighting = ResidualWeighting::combined;
+      settings.max_rounds = 1;
+      settings.coarse_association_factor = 1.0;
+      const io::Pose2 guess{0.35, -0.2, 2.0 * kRadPerDeg};
+      Registration registration;
+      const RegistrationResult r = registration.align(scene.source, scene.window, guess, settings);
+      const std::span<const Correspondence> matches = registration.correspondences();
+      ASSERT_GT(matches.size(), 100u) << what;
+      double x[3] = {guess.x, guess.y, guess.yaw};
+      PerCorrespondenceProblem reference(kind, loss, false, x, matches, scene.source,
+                                         scene.window);
+      ceres::Solver::Options options;
+      options.linear_solver_type = ceres::DENSE_QR;
+      options.logging_type = ceres::SILENT;
+      options.max_num_iterations = settings.max_iterations;
+      options.function_tolerance = settings.solver_function_tolerance;
+      ceres::Solver::Summary summary;
+      ceres::Solve(options, &reference.problem(), &summary);
+      EXPECT_EQ(r.converged, summary.termination_type == ceres::CONVERGENCE) << what;
+      if (!r.converged) continue;
+      ++compared;
+      EXPECT_NEAR(r.pose.x, x[0], 1e-9) << what;
+      EXPECT_NEAR(r.pose.y, x[1], 1e-9) << what;
+      EXPECT_NEAR(r.pose.yaw, x[2], 1e-10) << what;
+      EXPECT_TRUE(near(r.final_cost, summary.final_cost, 1e-9)) << what;
+      // The count registration reported with Ceres (its iteration 0 included).
+      EXPECT_EQ(r.iterations, summary.num_successful_steps + summary.num_unsuccessful_steps)
+          << what;
+    }
+  }
+  EXPECT_GE(compared, 6);
+}
+
 TEST(Registration, StopsWithNotConvergedWhenRoundsAndIterationsRunOut) {
   test::RegistrationScene scene;
   ASSERT_NO_FATAL_FAILURE(test::make_registration_scene(kTruth, scene));
@@ -232,7 +281,7 @@ TEST(Registration, StopsWithNotConvergedWhenRoundsAndIterationsRunOut) {
   EXPECT_FALSE(r.converged);
   EXPECT_EQ(r.status, RegistrationStatus::not_converged);
   EXPECT_EQ(r.rounds, 1);
-  EXPECT_EQ(r.iterations, 1);  // the one step allowed
+  EXPECT_EQ(r.iterations, 2);  // the start and the one step allowed, as Ceres counted
   EXPECT_EQ(r.pose.x, guess.x);
   EXPECT_EQ(r.pose.y, guess.y);
   EXPECT_EQ(r.pose.yaw, guess.yaw);
