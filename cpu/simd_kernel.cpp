@@ -15,6 +15,10 @@
 #include <optional>
 #include <vector>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "bfar/cpu/row_ops.hpp"
 #include "bfar/cpu/cpu_backends.hpp"
 #include "bfar/cpu/line_screen.hpp"
@@ -578,6 +582,20 @@ class SimdKernel final : public Kernel {
   // Points from the 0/1 mask bytes of bins [g0, g1), in bin order: 32 bytes
   // are skipped at once when empty; in a word each set byte is a single bit
   // (bit 8k), so its set bits are visited without a branch per byte.
+  // Whether 32 mask bytes are all 0: two vector compares where SSE2 is the
+  // baseline (x86-64), four 8-byte words otherwise.
+  static bool all_zero32(const std::uint8_t* p) noexcept {
+#if defined(__SSE2__)
+    const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+    const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16));
+    return _mm_movemask_epi8(_mm_cmpeq_epi8(_mm_or_si128(a, b), _mm_setzero_si128())) == 0xFFFF;
+#else
+    std::uint64_t words[4];
+    std::memcpy(words, p, 32);
+    return (words[0] | words[1] | words[2] | words[3]) == 0;
+#endif
+  }
+
   template <class T>
   static void emit(std::size_t a, const T* x, std::size_t g0, std::size_t g1,
                    const std::uint8_t* mask, Detections& out) {
@@ -587,9 +605,9 @@ class SimdKernel final : public Kernel {
     };
     std::size_t i = g0;
     for (; i + 32 <= g1; i += 32) {
+      if (all_zero32(mask + i)) continue;  // the common case
       std::uint64_t words[4];
       std::memcpy(words, mask + i, 32);
-      if ((words[0] | words[1] | words[2] | words[3]) == 0) continue;  // the common case
       for (std::size_t k = 0; k < 4; ++k)
         for (std::uint64_t word = words[k]; word != 0; word &= word - 1)
           push(i + 8 * k + static_cast<std::size_t>(__builtin_ctzll(word) >> 3));
