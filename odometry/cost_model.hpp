@@ -13,7 +13,8 @@
 //                            more, and their column-major rows() x 3
 //                            Jacobian (see below);
 //   start(x)                 solve: the cost at x and whether every plain
-//                            residual is finite (the solve's first check);
+//                            residual is finite (which failure a start
+//                            that is not finite was);
 //   count_within(x, limit2)  evaluate: correspondences with |r_m(x)|^2 <=
 //                            limit2 (inlier counting).
 //

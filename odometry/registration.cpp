@@ -11,10 +11,6 @@
 namespace bfar::odometry {
 namespace {
 
-bool finite3(const double* x) noexcept {
-  return std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2]);
-}
-
 // Round 0 associates within the coarse gate (when it is wider).
 bool coarse_round(int round, const RegistrationSettings& s) noexcept {
   return round == 0 && s.coarse_association_factor > 1.0;
@@ -59,23 +55,24 @@ struct Registration::Workspace {
   // Ceres' rule (times 2: TinySolver compares changes of |f|^2). It also
   // keeps that pose and its cost in `accepted`: Ceres ends on the tolerance
   // there, not at the step's pose (solve()).
+  struct Accepted {
+    Eigen::Vector3d pose = Eigen::Vector3d::Zero();
+    double cost = 0.0;
+  };
   struct RobustRows {
     using Scalar = double;
     enum { NUM_RESIDUALS = Eigen::Dynamic, NUM_PARAMETERS = 3 };
     const CostModel* model = nullptr;
     double relative_tolerance = 0.0;
     double* absolute_tolerance = nullptr;  ///< the solver's options.function_tolerance
-    double* accepted = nullptr;  ///< the last pose evaluated with its Jacobian, and its cost
+    Accepted* accepted = nullptr;          ///< the last pose evaluated with its Jacobian
     bool operator()(const double* at, double* f, double* jacobian) const {
       model->evaluate(at, f, jacobian);
       if (jacobian != nullptr) {
-        const Eigen::Map<const Eigen::VectorXd> rows(f, model->rows());
-        const double norm2 = rows.squaredNorm();
+        const double norm2 = Eigen::Map<const Eigen::VectorXd>(f, model->rows()).squaredNorm();
         *absolute_tolerance = relative_tolerance * norm2;
-        accepted[0] = at[0];
-        accepted[1] = at[1];
-        accepted[2] = at[2];
-        accepted[3] = 0.5 * norm2;
+        accepted->pose = Eigen::Vector3d(at[0], at[1], at[2]);
+        accepted->cost = 0.5 * norm2;
       }
       return true;
     }
@@ -86,7 +83,6 @@ struct Registration::Workspace {
   std::array<std::unique_ptr<CostModel>, 3> models;  ///< by CostKind, made on first use
   CostModel* model = nullptr;                        ///< that of the current align()
   Solver solver;
-  Solver::Parameters x = Solver::Parameters::Zero();  ///< the pose (t_x, t_y, theta)
 
   CostModel& model_of(CostKind kind) {
     auto& slot = models[static_cast<std::size_t>(kind)];
@@ -115,47 +111,46 @@ void Registration::build(std::span<const SurfacePoint> source, const KeyframeWin
 }
 
 // Levenberg-Marquardt from x (TinySolver), stopping as Ceres does (see
-// RobustRows).
+// RobustRows). A start that is not finite leaves the solver rejecting every
+// step at a NaN cost; only then are the rows checked again, for which kind
+// of failure it was (no extra pass over the correspondences otherwise).
 Registration::SolveEnd Registration::solve(int round, double* x, RegistrationResult& result,
                                            const RegistrationSettings& settings) {
   Workspace& ws = *workspace_;
-  const CostModel::Start start = ws.model->start(x);
-  if (!start.residuals_finite) {
-    result.status = RegistrationStatus::solver_failed;
-    return SolveEnd::failed;
-  }
-  if (!std::isfinite(start.cost)) {  // finite residuals, a loss that is not
-    result.status = RegistrationStatus::non_finite;
-    return SolveEnd::failed;
-  }
   // TinySolver counts the start as iteration 0 and stops before the
   // max_num_iterations-th: max_iterations steps, as Ceres takes.
   ws.solver.options.max_num_iterations = settings.max_iterations + 1;
-  ws.x = Workspace::Solver::Parameters(x[0], x[1], x[2]);
-  double accepted[4] = {x[0], x[1], x[2], start.cost};
+  Workspace::Solver::Parameters pose(x[0], x[1], x[2]);
+  Workspace::Accepted accepted;
   const Workspace::RobustRows function{ws.model, settings.solver_function_tolerance,
-                                       &ws.solver.options.function_tolerance, accepted};
-  const Workspace::Solver::Summary& summary = ws.solver.Solve(function, &ws.x);
+                                       &ws.solver.options.function_tolerance, &accepted};
+  const Workspace::Solver::Summary& summary = ws.solver.Solve(function, &pose);
+  if (!std::isfinite(summary.initial_cost)) {
+    // Plain residuals that are not finite, or a loss that is not.
+    result.status = ws.model->start(x).residuals_finite ? RegistrationStatus::non_finite
+                                                        : RegistrationStatus::solver_failed;
+    return SolveEnd::failed;
+  }
   double final_cost = summary.final_cost;
   // Ceres ends on the tolerance at the pose the step was tried from;
   // TinySolver moves on to the step's pose first.
   if (summary.status == Workspace::Solver::COST_CHANGE_TOO_SMALL) {
-    ws.x = Workspace::Solver::Parameters(accepted[0], accepted[1], accepted[2]);
-    final_cost = accepted[3];
+    pose = accepted.pose;
+    final_cost = accepted.cost;
   }
   // Counted as Ceres counted them (its iteration 0, the start, included).
-  const bool at_limit = summary.status == Workspace::Solver::HIT_MAX_ITERATIONS;
   result.iterations += summary.iterations;
   if (round == 0) result.initial_cost = summary.initial_cost;
   result.final_cost = final_cost;
-  if (!finite3(ws.x.data()) || !std::isfinite(final_cost)) {
+  if (!pose.allFinite() || !std::isfinite(final_cost)) {
     result.status = RegistrationStatus::non_finite;
     return SolveEnd::failed;
   }
-  x[0] = ws.x[0];
-  x[1] = ws.x[1];
-  x[2] = ws.x[2];
-  return at_limit ? SolveEnd::stopped : SolveEnd::converged;
+  x[0] = pose[0];
+  x[1] = pose[1];
+  x[2] = pose[2];
+  return summary.status == Workspace::Solver::HIT_MAX_ITERATIONS ? SolveEnd::stopped
+                                                                 : SolveEnd::converged;
 }
 
 // Inliers: final residuals inside the loss's quadratic region.
