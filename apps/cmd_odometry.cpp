@@ -52,6 +52,8 @@ struct OdometryCommand {
   std::vector<std::string> paths;
   std::string preset = "cfear3";
   std::string backend;
+  std::string format = "auto";
+  std::optional<double> resolution;
   DetectorOptions detector;
   std::string out;
   int threads = 0;
@@ -255,8 +257,14 @@ void run_datasets(const OdometryCommand& cmd, const CLI::App& sub) {
   std::vector<std::unique_ptr<io::Sequence>> sequences;
   std::vector<Run> runs;
   runs.reserve(cmd.paths.size());
+  io::SequenceOptions open_options;
+  open_options.resolution_m = cmd.resolution;
+  if (cmd.format != "auto")
+    open_options.format = with_option("--format", [&] { return io::parse_dataset_format(cmd.format); });
   for (const auto& path : cmd.paths) {
-    sequences.push_back(std::make_unique<io::Sequence>(io::Sequence::open(path)));
+    sequences.push_back(std::make_unique<io::Sequence>(with_options(
+        FieldOptions{{"resolution_m", "--resolution"}, {"format", "--format"}},
+        [&] { return io::Sequence::open(path, open_options); })));
     const io::Sequence& seq = *sequences.back();
     Run run;
     run.sequence = &seq;
@@ -444,6 +452,10 @@ void add_odometry_command(CLI::App& app) {
                   "cfear3: k-strongest k=40 z_min=60, P2P, 4 keyframes)")
       ->capture_default_str();
   sub->add_option("--backend", cmd->backend, "Detector backend (default: the active one)");
+  sub->add_option("--format", cmd->format, "Dataset layout: auto | oxford | boreas | mulran | radiate")
+      ->capture_default_str();
+  sub->add_option("--resolution", cmd->resolution,
+                  "Metres per range bin [default: the dataset preset's; Oxford 0.0438, its SDK 0.0432]");
   add_detector_options(*sub, cmd->detector, DetectorDefaults::preset);
   sub->add_option("--out", cmd->out,
                   "Write trajectories, metrics.json and trajectory.png per run into this folder");

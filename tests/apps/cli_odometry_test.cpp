@@ -137,6 +137,23 @@ TEST_F(CliOdometry, DetectorOptionsReplaceThePresetsDetector) {
   EXPECT_TRUE(run["trans_err_pct"].is_null());  // 8 scans: shorter than any 100 m segment
 }
 
+// --resolution replaces the dataset preset's bin size (Oxford: 0.0438 m, its
+// SDK's 0.0432): at half the size every range is half as long, and so is the
+// estimated motion.
+TEST_F(CliOdometry, ResolutionReplacesThePresetsBinSize) {
+  const auto rpe_pct = [&](const std::string& extra) {
+    const Result r = bfar("odometry " + sequence().string() + " --frames 8 --threads 1 --json" + extra);
+    EXPECT_EQ(r.status, 0) << r.err;
+    return r.status == 0 ? nlohmann::json::parse(r.out)["runs"][0]["rpe"]["trans_mean_pct"].get<double>() : -1.0;
+  };
+  const double preset = rpe_pct(""), same = rpe_pct(" --format oxford --resolution 0.0438"),
+               half = rpe_pct(" --resolution 0.0219");
+  EXPECT_EQ(same, preset);  // the simulator writes the preset's bin size
+  EXPECT_LT(preset, kRpeBoundPct);
+  EXPECT_GT(half, 40.0);
+  EXPECT_LT(half, 60.0);
+}
+
 TEST_F(CliOdometry, BadInputIsOneClearLine) {
   const Result missing = bfar("odometry " + (scratch_root() / "nowhere").string() + " --json");
   EXPECT_NE(missing.status, 0);
@@ -147,6 +164,15 @@ TEST_F(CliOdometry, BadInputIsOneClearLine) {
   const Result preset = bfar("odometry " + sequence().string() + " --preset cfear9");
   EXPECT_NE(preset.status, 0);
   EXPECT_NE(preset.err.find("cfear9"), std::string::npos) << preset.err;
+
+  const Result resolution = bfar("odometry " + sequence().string() + " --resolution -1");
+  EXPECT_NE(resolution.status, 0);
+  EXPECT_NE(resolution.err.find("--resolution"), std::string::npos) << resolution.err;
+  EXPECT_EQ(count_lines(resolution.err), 1u) << resolution.err;
+
+  const Result format = bfar("odometry " + sequence().string() + " --format sonar");
+  EXPECT_NE(format.status, 0);
+  EXPECT_NE(format.err.find("--format"), std::string::npos) << format.err;
 
   const Result step = bfar("odometry " + sequence().string() + " --step 0");
   EXPECT_NE(step.status, 0);
