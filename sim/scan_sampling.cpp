@@ -90,14 +90,25 @@ void ScanRenderer::correlated_speckle(Xoshiro256pp& rng, float* speckle) {
     re[i] = static_cast<float>(static_cast<std::int32_t>(r & 0xffffffffu)) * kUnit;
     im[i] = static_cast<float>(static_cast<std::int32_t>(r >> 32)) * kUnit;
   }
-  for (std::size_t i = 0; i < bins_; ++i) {
-    float zr = 0.0f, zi = 0.0f;
-    for (std::size_t t = 0; t < taps; ++t) {
-      zr += h[t] * re[i + t];
-      zi += h[t] * im[i + t];
+  // Each output sums its taps in order, one rounding per multiply and add,
+  // as a loop per output would; tap by tap over the whole row, so that the
+  // loops vectorise across outputs (a loop per output waits on one
+  // accumulator's additions: 3x slower, the same bytes).
+  float* zr = sum_re_.data();
+  float* zi = sum_im_.data();
+  std::fill(zr, zr + bins_, 0.0f);
+  std::fill(zi, zi + bins_, 0.0f);
+  for (std::size_t t = 0; t < taps; ++t) {
+    const float w = h[t];
+    const float* r = re + t;
+    const float* m = im + t;
+    for (std::size_t i = 0; i < bins_; ++i) {
+      zr[i] += w * r[i];
+      zi[i] += w * m[i];
     }
-    speckle[i] = kCountsPerLog2 * fast_log2(std::max(zr * zr + zi * zi, 1e-30f));
   }
+  for (std::size_t i = 0; i < bins_; ++i)
+    speckle[i] = kCountsPerLog2 * fast_log2(std::max(zr[i] * zr[i] + zi[i] * zi[i], 1e-30f));
 }
 
 // Independent exponential speckle of one row (speckle_correlation_bins 0),
