@@ -30,6 +30,7 @@ add_executable(bfar
   odometry_preset.cpp
   progress.cpp
   scan_picture.cpp
+  sequence_options.cpp
   simulated_sequences.cpp)
 target_link_libraries(bfar PRIVATE bfar::bench bfar::eval bfar::odometry bfar::sim bfar::io bfar::detector CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(bfar PRIVATE ${BFAR_INCLUDE_ROOT})

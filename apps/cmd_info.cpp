@@ -10,6 +10,7 @@
 
 #include "bfar/apps/cli_errors.hpp"
 #include "bfar/apps/commands.hpp"
+#include "bfar/apps/sequence_options.hpp"
 #include "bfar/io/sequence.hpp"
 #include "bfar/io/sequence_report.hpp"
 #include "bfar/core/error.hpp"
@@ -72,10 +73,7 @@ void print_text(const io::SequenceReport& r) {
 }
 
 void describe_sequence(const InfoCommand& o) {
-  io::SequenceOptions options;
-  if (o.format != "auto") options.format = io::parse_dataset_format(o.format);
-  options.resolution_m = o.resolution;
-  const io::Sequence sequence = io::Sequence::open(o.path, options);
+  const io::Sequence sequence = io::Sequence::open(o.path, sequence_options(o.format, o.resolution));
   io::ReportOptions report_options;
   report_options.verify = o.verify;
   const io::SequenceReport report = io::make_report(sequence, report_options);

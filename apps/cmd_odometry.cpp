@@ -31,6 +31,7 @@
 #include "bfar/apps/simulated_sequences.hpp"
 #include "bfar/apps/odometry_outputs.hpp"
 #include "bfar/apps/progress.hpp"
+#include "bfar/apps/sequence_options.hpp"
 #include "bfar/core/threads.hpp"
 #include "bfar/eval/benchmark_detectors.hpp"
 #include "bfar/eval/benchmark_protocol.hpp"
@@ -257,14 +258,9 @@ void run_datasets(const OdometryCommand& cmd, const CLI::App& sub) {
   std::vector<std::unique_ptr<io::Sequence>> sequences;
   std::vector<Run> runs;
   runs.reserve(cmd.paths.size());
-  io::SequenceOptions open_options;
-  open_options.resolution_m = cmd.resolution;
-  if (cmd.format != "auto")
-    open_options.format = with_option("--format", [&] { return io::parse_dataset_format(cmd.format); });
+  const io::SequenceOptions open_options = sequence_options(cmd.format, cmd.resolution);
   for (const auto& path : cmd.paths) {
-    sequences.push_back(std::make_unique<io::Sequence>(with_options(
-        FieldOptions{{"resolution_m", "--resolution"}, {"format", "--format"}},
-        [&] { return io::Sequence::open(path, open_options); })));
+    sequences.push_back(std::make_unique<io::Sequence>(open_sequence(path, open_options)));
     const io::Sequence& seq = *sequences.back();
     Run run;
     run.sequence = &seq;

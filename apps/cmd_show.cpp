@@ -27,6 +27,7 @@
 #include "bfar/apps/detector_options.hpp"
 #include "bfar/apps/odometry_preset.hpp"
 #include "bfar/apps/scan_picture.hpp"
+#include "bfar/apps/sequence_options.hpp"
 #include "bfar/io/any_scan.hpp"
 #include "bfar/io/sequence.hpp"
 #include "bfar/detector/detector.hpp"
@@ -115,19 +116,9 @@ RgbImage picture(const ScanView<T>& scan, const Detections& detections,
   return image;
 }
 
-io::SequenceOptions sequence_options(const std::string& format) {
-  io::SequenceOptions options;
-  if (format == "auto") return options;
-  if (format == "npy")
-    throw ConfigError("--format", format,
-                      "a sequence folder is oxford, boreas, mulran or radiate (npy is a file)");
-  options.format = with_option("--format", [&] { return io::parse_dataset_format(format); });
-  return options;
-}
-
 RgbImage show_sequence(const ShowCommand& o, const std::optional<DetectorConfig>& detector,
                        const PictureStyle& style, Shown& shown) {
-  const io::Sequence seq = io::Sequence::open(o.path, sequence_options(o.format));
+  const io::Sequence seq = open_sequence(o.path, sequence_options(o.format));
   const long long index = o.scan.value_or(0);
   if (index < 0 || static_cast<std::size_t>(index) >= seq.size())
     throw ConfigError("--scan", std::to_string(index),

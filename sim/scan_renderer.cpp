@@ -80,7 +80,6 @@ ScanRenderer::ScanRenderer(std::shared_ptr<const RadarModel> radar) : radar_(std
   speckle_.resize(bins_);
   field_re_.resize(bins_ + radar_->speckle_kernel().size());
   field_im_.resize(bins_ + radar_->speckle_kernel().size());
-  sum_re_.resize(bins_);
   sum_im_.resize(bins_);
   clipped_.resize(azimuths_);
   ground_law_.resize(bins_);

@@ -168,7 +168,7 @@ class ScanRenderer {
   std::vector<std::uint32_t> tails_;  ///< sampling scratch: cells in the speckle tail
   std::vector<float> speckle_;        ///< correlated speckle of a row, counts
   std::vector<float> field_re_, field_im_;  ///< white field of a row (bins + kernel taps)
-  std::vector<float> sum_re_, sum_im_;      ///< the field filtered by the speckle kernel (bins)
+  std::vector<float> sum_im_;  ///< imaginary part of the field filtered by the speckle kernel (bins)
   std::vector<std::uint8_t> clipped_;
   RenderStats stats_;
   std::uint64_t noise_seed_key_ = 0;  ///< the current scan's seed (vegetation flicker)

@@ -93,8 +93,9 @@ void ScanRenderer::correlated_speckle(Xoshiro256pp& rng, float* speckle) {
   // Each output sums its taps in order, one rounding per multiply and add,
   // as a loop per output would; tap by tap over the whole row, so that the
   // loops vectorise across outputs (a loop per output waits on one
-  // accumulator's additions; the bytes are the same either way).
-  float* zr = sum_re_.data();
+  // accumulator's additions; the bytes are the same either way). The real
+  // part accumulates in `speckle` itself, which the last loop overwrites.
+  float* zr = speckle;
   float* zi = sum_im_.data();
   std::fill(zr, zr + bins_, 0.0f);
   std::fill(zi, zi + bins_, 0.0f);
