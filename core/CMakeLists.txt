@@ -3,8 +3,10 @@
 # and Backend interfaces the backends implement, and the thread-count rule.
 # number_text.hpp (one text token as a number, for every text reader),
 # reference_rows.hpp (the scalar oracle's row arithmetic, shared by every
-# backend) and estimator_tables.hpp (the per-window-size estimators and uint8
-# lookup tables every backend builds) are internal and not installed.
+# backend), estimator_tables.hpp (the per-window-size estimators and uint8
+# lookup tables every backend builds) and vector_loops.hpp (BFAR_VECTOR_LOOPS:
+# the sanitizer lane's per-access UBSan checks off where long loops must
+# vectorise) are internal and not installed.
 find_package(TBB REQUIRED)
 bfar_library(core SOURCES
   detections.cpp

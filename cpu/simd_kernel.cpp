@@ -24,6 +24,7 @@
 #include "bfar/cpu/line_screen.hpp"
 #include "bfar/cpu/trimmed_sums.hpp"
 #include "bfar/core/estimator_tables.hpp"
+#include "bfar/core/vector_loops.hpp"
 #include "bfar/core/reference_rows.hpp"
 
 namespace bfar::cpu {
@@ -469,7 +470,8 @@ class SimdKernel final : public Kernel {
   // percent of a Navtech row, so the ISA's histogram_at_least_u8 visits only
   // them; without it, eight cells at a time are first tested for any byte
   // that may be one (SWAR), and only those words are looked at.
-  void kstrongest_u8(const std::uint8_t* x, std::size_t g0, std::size_t g1, std::uint8_t* mask) {
+  BFAR_VECTOR_LOOPS void kstrongest_u8(const std::uint8_t* x, std::size_t g0, std::size_t g1,
+                                       std::uint8_t* mask) {
     const int lowest = kstrongest_lowest_;  // smallest x with v(x) >= z_min
     std::array<std::uint32_t, 256> histogram{};
     const std::uint8_t low = static_cast<std::uint8_t>(std::min(lowest, 255));

@@ -7,6 +7,8 @@
 #include <numbers>
 #include <type_traits>
 
+#include "bfar/core/vector_loops.hpp"
+
 namespace bfar::odometry {
 
 namespace {
@@ -22,7 +24,7 @@ struct Hash64 {
   std::uint64_t lane[4] = {0xcbf29ce484222325ull, 0x84222325cbf29ce4ull, 0x9e3779b97f4a7c15ull,
                            0xbf58476d1ce4e5b9ull};
   void add(std::uint64_t word) noexcept { lane[0] = (lane[0] ^ word) * kPrime; }
-  void add_bytes(const unsigned char* p, std::size_t n) noexcept {
+  BFAR_VECTOR_LOOPS void add_bytes(const unsigned char* p, std::size_t n) noexcept {
     std::size_t i = 0;
     for (; i + 32 <= n; i += 32) {
       for (int k = 0; k < 4; ++k) {
@@ -97,7 +99,8 @@ std::string ScanFaults::names() const {
 }
 
 template <class T>
-ScanFaults find_scan_faults(const ScanView<T>& scan, std::uint64_t& content_hash) noexcept {
+BFAR_VECTOR_LOOPS ScanFaults find_scan_faults(const ScanView<T>& scan,
+                                               std::uint64_t& content_hash) noexcept {
   ScanFaults f;
   Hash64 hash;
   hash.add(scan.azimuths);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "bfar/core/vector_loops.hpp"
 #include "bfar/sim/random.hpp"
 #include "bfar/sim/scan_renderer.hpp"
 
@@ -79,7 +80,7 @@ void ScanRenderer::add_texture(Xoshiro256pp& rng, float* counts) {
 // Range-correlated speckle of one row in counts, 20 log10 |z|^2 with z the
 // white field (uniform draws, near-Gaussian once filtered) convolved with
 // the radar's speckle kernel (radar_model.hpp), E|z|^2 = 1.
-void ScanRenderer::correlated_speckle(Xoshiro256pp& rng, float* speckle) {
+BFAR_VECTOR_LOOPS void ScanRenderer::correlated_speckle(Xoshiro256pp& rng, float* speckle) {
   const std::vector<float>& h = radar_->speckle_kernel();
   const std::size_t taps = h.size(), n = bins_ + taps;
   float* re = field_re_.data();
