@@ -111,8 +111,15 @@ bfar_sanitizer_build() {
 # What the sanitizer runtimes do in the lane: any report ends the process
 # with a failure (the code is built with -fno-sanitize-recover=all); leaks
 # are checked, OpenMPI's own (and only those) suppressed by tests/lsan.supp.
+# intercept_tls_get_addr=0: LSan then does not scan the dynamic TLS blocks
+# of dlopen'd modules (static TLS and every thread's stack still are). In an
+# OpenCL test (PoCL loads its compiled kernels as dlopen'd modules) clang
+# 14's LSan recorded a bogus block (verbosity=1: "DTLS 5 at
+# 0x000000000aae-0x000800001bb0") and its tracer died on it at exit ("Tracer
+# caught signal 11"), failing the test after it had passed; one test more in
+# detector_tests made it happen or not.
 bfar_sanitizer_env() {
-  export ASAN_OPTIONS=detect_leaks=1:check_initialization_order=1
+  export ASAN_OPTIONS=detect_leaks=1:check_initialization_order=1:intercept_tls_get_addr=0
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   export LSAN_OPTIONS=suppressions=$BFAR_ROOT/tests/lsan.supp:print_suppressions=0
 }
