@@ -146,6 +146,41 @@ TEST_P(BackendParity, FullSizeScansForEveryEstimator) {
     }
 }
 
+// A Detections object reused from call to call (what the batch APIs do):
+// the cells a detector does not test (outside its range gate, invalid
+// azimuths) come out 0 although the previous call, by another detector, set
+// every cell to 1.
+TEST_P(BackendParity, AReusedMaskKeepsNothingOfThePreviousCall) {
+  const ScanU8 full = test::navtech_like(8, 3768, 11);
+  ScanU8 gapped = test::navtech_like(8, 3768, 12);
+  gapped.valid[2] = gapped.valid[5] = 0;
+  DetectorConfig everything;  // every cell: fewer candidates than k, z_min 0
+  everything.detector = DetectorKind::kstrongest;
+  everything.k = 4000;
+  everything.z_min = 0.0;
+  const OutputRequest mask_only{true, false, false};
+  for (auto estimator : {EstimatorKind::ca, EstimatorKind::os, EstimatorKind::tm})
+    for (auto domain : {Domain::raw, Domain::power}) {
+      DetectorConfig c;
+      c.estimator = estimator;
+      c.domain = domain;
+      c.scale = domain == Domain::raw ? 1.2 : 3.0;
+      c.offset = 2.0;
+      c.min_range_m = 10.0;
+      c.max_range_m = 120.0;
+      Detector oracle(c, scalar_backend(), mask_only);
+      Detector before(everything, GetParam(), mask_only);
+      Detector backend(c, GetParam(), mask_only);
+      Detections expected, actual;
+      oracle.detect(gapped.view(), expected);
+      before.detect(full.view(), actual);
+      ASSERT_EQ(actual.count(), full.data.size()) << "the first call must set every cell";
+      backend.detect(gapped.view(), actual);
+      ASSERT_EQ(actual.mask, expected.mask) << describe(c);
+      ASSERT_EQ(actual.points, expected.points) << describe(c);
+    }
+}
+
 // Windows wider than 127 cells per side: the vector kernels' uint16 sums
 // hold 254 cells, so above that they take the 64-bit and reference paths;
 // both sides of the switch are drawn.
