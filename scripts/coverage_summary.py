@@ -64,8 +64,14 @@ def main():
         # Parameterized suites name their instance after the backend (".../avx2").
         ran = [c for c in release if re.search(r"[/.]" + b["name"] + r"(\b|$)", c[0])
                and c[1] != "skipped"]
+        # The scalar backend is the oracle: every parity test runs it next to the
+        # backend the test is named after, and ScalarOracle.* checks it on its own.
+        oracle_of = [c for c in release if re.search(r"^ScalarOracle\.|Parity\.", c[0])
+                     and c[1] != "skipped"] if b["name"] == "scalar" else []
         if not b["supported"]:
             line(kind, "SKIPPED: not supported on this machine (" + b["description"] + ")")
+        elif oracle_of and not ran:
+            line(kind, f"covered: the oracle of {len(oracle_of)} parity tests ({b['description']})")
         elif ran:
             line(kind, f"covered: {len(ran)} tests ran on it ({b['description']})")
         else:
