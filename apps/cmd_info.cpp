@@ -8,7 +8,6 @@
 #include <optional>
 #include <string>
 
-#include "bfar/apps/cli_errors.hpp"
 #include "bfar/apps/commands.hpp"
 #include "bfar/apps/sequence_options.hpp"
 #include "bfar/io/sequence.hpp"
@@ -73,7 +72,7 @@ void print_text(const io::SequenceReport& r) {
 }
 
 void describe_sequence(const InfoCommand& o) {
-  const io::Sequence sequence = io::Sequence::open(o.path, sequence_options(o.format, o.resolution));
+  const io::Sequence sequence = open_sequence(o.path, sequence_options(o.format, o.resolution));
   io::ReportOptions report_options;
   report_options.verify = o.verify;
   const io::SequenceReport report = io::make_report(sequence, report_options);
@@ -94,12 +93,6 @@ void describe_sequence(const InfoCommand& o) {
   throw InputError(message);
 }
 
-void run_info(const InfoCommand& o) {
-  // The library's field names, as the options a user typed.
-  with_options(FieldOptions{{"resolution_m", "--resolution"}, {"format", "--format"}},
-               [&] { describe_sequence(o); });
-}
-
 }  // namespace
 
 void add_info_command(CLI::App& app) {
@@ -113,7 +106,7 @@ void add_info_command(CLI::App& app) {
   cmd->add_flag("--verify", o->verify, "Decode every scan; fail naming each bad file");
   cmd->add_flag("--skip-bad", o->skip_bad, "With --verify: warn about bad scans instead of failing");
   cmd->add_flag("--json", o->json, "Print one JSON object");
-  cmd->callback([o] { run_info(*o); });
+  cmd->callback([o] { describe_sequence(*o); });
 }
 
 }  // namespace bfar::cli
