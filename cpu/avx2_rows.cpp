@@ -371,6 +371,53 @@ std::size_t rank_test_u8(const std::uint8_t* x, std::size_t lo, std::size_t hi, 
   return hi;
 }
 
+// The range ends, 32 cells at a time, from a copy of the cells around them
+// in which every bin outside the row is 255 (0x7F biased). Such a bin counts
+// as above every level but 255, so with n of a cell's 2t window bins inside
+// the row, "at most n - rank of them above" is "at most 2t - rank of all 2t
+// above". At level 255 no bin is above, and every cell passes, as it does
+// in the row (all n of its bins are <= 255, and rank <= n).
+std::size_t rank_edge_u8(const std::uint8_t* x, std::size_t bins, std::size_t lo, std::size_t hi,
+                         int train, int guard, const std::uint8_t* rank, const std::uint8_t* q,
+                         int never_max, std::uint8_t* mask) {
+  const std::size_t t = static_cast<std::size_t>(train), r = t + static_cast<std::size_t>(guard);
+  if (r > kRankReach) return lo;
+  if (never_max >= 255) {  // no cell can pass: the floor would not fit a byte
+    for (std::size_t i = lo; i < hi; ++i) mask[i] = 0;
+    return hi;
+  }
+  const Q256 lookup(q);
+  const __m256i bias = _mm256_set1_epi8(static_cast<char>(0x80)), zero = _mm256_setzero_si256();
+  const __m256i cells = _mm256_set1_epi8(static_cast<char>(2 * t)), one = _mm256_set1_epi8(1);
+  const __m256i floor = _mm256_set1_epi8(static_cast<char>(never_max + 1));
+  alignas(32) std::uint8_t around[2 * kRankReach + 64];  // bins i - r .. i + 31 + r
+  alignas(32) std::uint8_t cut[32], ranks[32], out[32];
+  const std::size_t span = (32 + 2 * r + 31) / 32 * 32;
+  for (std::size_t i = lo; i < hi; i += 32) {
+    const std::size_t n = hi - i < 32 ? hi - i : 32;
+    // The row's bins [j0, j1) of the bins i - r .. i + 31 + r, the others 255.
+    const std::size_t j0 = i > r ? i - r : 0, j1 = i + 32 + r < bins ? i + 32 + r : bins;
+    __builtin_memset(around, 0xFF, span);
+    __builtin_memcpy(around + (j0 + r - i), x + j0, j1 - j0);
+    for (std::size_t k = 0; k < span; k += 32) {
+      std::uint8_t* at = around + k;
+      _mm256_store_si256(reinterpret_cast<__m256i*>(at), _mm256_xor_si256(load8(at), bias));
+    }
+    __builtin_memset(cut, 0, 32);
+    __builtin_memcpy(cut, x + i, (bins - i < 32 ? bins - i : 32));
+    __builtin_memset(ranks, 0, 32);
+    __builtin_memcpy(ranks, rank + (i - lo), n);
+    const __m256i rk = _mm256_load_si256(reinterpret_cast<const __m256i*>(ranks));
+    const std::uint8_t* right = around + r + static_cast<std::size_t>(guard) + 1;
+    const __m256i hit =
+        rank_hits<true>(lookup, cut, around, right, t, _mm256_sub_epi8(cells, rk), floor);
+    const __m256i estimated = _mm256_andnot_si256(_mm256_cmpeq_epi8(rk, zero), hit);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(out), _mm256_and_si256(estimated, one));
+    __builtin_memcpy(mask + i, out, n);
+  }
+  return hi;
+}
+
 // U vectors of cells at i, i + 4, ...: independent accumulators so the
 // additions of one window (in the reference's order) overlap across vectors.
 template <WindowStat Stat, int U>
@@ -506,8 +553,8 @@ std::size_t limit_test_u64(const std::uint8_t* x, const std::uint64_t* p, std::s
 
 const RowOps& avx2_row_ops() {
   static const RowOps ops{prefix_u16,   limit_test_u16,  prefix_u64,     limit_test_u64,
-                          rank_test_u8, direct_test_f64, line_screen_u16, histogram_at_least_u8,
-                          /*screen_raw=*/true};
+                          rank_test_u8, rank_edge_u8,    direct_test_f64, line_screen_u16,
+                          histogram_at_least_u8,           /*screen_raw=*/true};
   return ops;
 }
 

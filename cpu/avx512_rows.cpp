@@ -348,6 +348,47 @@ std::size_t rank_test_u8(const std::uint8_t* x, std::size_t lo, std::size_t hi, 
   return i;
 }
 
+// The range ends, 64 cells at a time, from a copy of the cells around them
+// in which every bin outside the row is 255. Such a bin is <= no level but
+// 255, so it adds nothing to a cell's count; at level 255 it adds one per
+// missing bin, and the cell passes, as it does in the row (all n of its bins
+// are <= 255, and rank <= n).
+constexpr std::size_t kEdgeReach = 512;  // train + guard up to which the copy is used
+
+std::size_t rank_edge_u8(const std::uint8_t* x, std::size_t bins, std::size_t lo, std::size_t hi,
+                         int train, int guard, const std::uint8_t* rank, const std::uint8_t* q,
+                         int never_max, std::uint8_t* mask) {
+  const std::size_t t = static_cast<std::size_t>(train), r = t + static_cast<std::size_t>(guard);
+  if (r > kEdgeReach) return lo;
+  const Q256 lookup(q);
+  const __m512i one = _mm512_set1_epi8(1);
+  const __m512i floor = _mm512_set1_epi8(static_cast<char>(never_max < 0 ? 0 : never_max));
+  alignas(64) std::uint8_t around[2 * kEdgeReach + 64];  // bins i - r .. i + 63 + r
+  const std::size_t span = 64 + 2 * r;
+  for (std::size_t i = lo; i < hi; i += 64) {
+    const std::size_t n = hi - i < 64 ? hi - i : 64;
+    const __mmask64 lanes = n == 64 ? ~__mmask64{0} : (__mmask64{1} << n) - 1;
+    // The row's bins [j0, j1) of the bins i - r .. i + 63 + r, the others 255.
+    const std::size_t j0 = i > r ? i - r : 0, j1 = i + 64 + r < bins ? i + 64 + r : bins;
+    __builtin_memset(around, 0xFF, span);
+    __builtin_memcpy(around + (j0 + r - i), x + j0, j1 - j0);
+    const __m512i cut = _mm512_maskz_loadu_epi8(lanes, x + i);
+    const __m512i rk = _mm512_maskz_loadu_epi8(lanes, rank + (i - lo));
+    __mmask64 candidates = _mm512_test_epi8_mask(rk, rk);
+    if (never_max >= 0) candidates &= _mm512_cmpgt_epu8_mask(cut, floor);
+    const __m512i level = lookup(cut);
+    __m512i c0 = _mm512_setzero_si512(), c1 = c0;
+    const std::uint8_t* right = around + r + static_cast<std::size_t>(guard) + 1;
+    for (std::size_t j = 0; j < t; ++j) {
+      c0 = tally(level, c0, around + j);
+      c1 = tally(level, c1, right + j);
+    }
+    const __mmask64 hit = _mm512_cmpge_epu8_mask(_mm512_add_epi8(c0, c1), rk) & candidates;
+    _mm512_mask_storeu_epi8(mask + i, lanes, _mm512_maskz_mov_epi8(hit, one));
+  }
+  return hi;
+}
+
 // U vectors of cells at i, i + 8, ...: independent accumulators so the
 // additions of one window (in the reference's order) overlap across vectors.
 template <WindowStat Stat, int U>
@@ -409,9 +450,9 @@ std::size_t direct_test_f64(const double* v, std::size_t lo, std::size_t hi, int
 }  // namespace
 
 const RowOps& avx512_row_ops() {
-  static const RowOps ops{prefix_u16,   limit_test_u16,  prefix_u64,      limit_test_u64,
-                          rank_test_u8, direct_test_f64, line_screen_u16, histogram_at_least_u8,
-                          /*screen_raw=*/false};
+  static const RowOps ops{prefix_u16,   limit_test_u16, prefix_u64,      limit_test_u64,
+                          rank_test_u8, rank_edge_u8,   direct_test_f64, line_screen_u16,
+                          histogram_at_least_u8,        /*screen_raw=*/false};
   return ops;
 }
 

@@ -80,6 +80,18 @@ struct RowOps {
                               int guard, int rank, const std::uint8_t* q, int never_max,
                               std::uint8_t* mask);
 
+  /// OS by rank counting at the range ends: for i in [lo, hi), cells whose
+  /// windows the row's ends (bin 0 and bin `bins`) may cut short, each with
+  /// the rank of its own window, rank[i - lo] (0: too few training cells,
+  /// mask 0):
+  ///   mask[i] = rank[i - lo] > 0 && x[i] > never_max &&
+  ///             #{training cells j of i with 0 <= j < bins : x[j] <= q[x[i]]} >= rank[i - lo].
+  /// Returns hi, or lo where train + guard is more than it handles (the caller
+  /// then counts cell by cell). Null where an ISA does not provide it.
+  std::size_t (*rank_edge_u8)(const std::uint8_t* x, std::size_t bins, std::size_t lo,
+                              std::size_t hi, int train, int guard, const std::uint8_t* rank,
+                              const std::uint8_t* q, int never_max, std::uint8_t* mask);
+
   /// Threshold test in double on mapped values v, for i in [lo, hi) with full
   /// windows: sums of the training cells in ascending order (left side, then
   /// right side; one accumulator for sum, one per side otherwise), Z = sum *

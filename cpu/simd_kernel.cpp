@@ -213,7 +213,7 @@ class SimdKernel final : public Kernel {
                      std::uint8_t* mask) {
     const bool raw_prefix = u8_path_ == U8Path::limit16 ||
                             (u8_path_ == U8Path::lines && c_.domain == Domain::raw);
-    if (u8_path_ == U8Path::rank8) rank_cells_u8(x, bins, begin, end, mask);
+    if (u8_path_ == U8Path::rank8) rank_edge_cells_u8(x, bins, begin, end, mask);
     else if (u8_path_ == U8Path::trimmed) trimmed_edge_cells_u8(x, bins, begin, end, mask);
     else if (raw_prefix) prefix_cells_u16(x, bins, begin, end, mask);
     else if (u8_path_ == U8Path::lines) local_sum_cells_u8(x, bins, begin, end, mask);
@@ -306,6 +306,40 @@ class SimdKernel final : public Kernel {
                                                               : std::min(left, right);
       mask[i] = u < limit64_[x[i]];
     }
+  }
+
+  // OS at the range ends with the ISA's vectors where it has them, each cell
+  // with its own window's rank; cell by cell otherwise.
+  void rank_edge_cells_u8(const std::uint8_t* x, std::size_t bins, std::size_t begin,
+                          std::size_t end, std::uint8_t* mask) {
+    if (begin >= end) return;
+    const std::uint8_t* ranks = ops_.rank_edge_u8 ? edge_ranks(bins, begin, end) : nullptr;
+    if (ranks == nullptr || ops_.rank_edge_u8(x, bins, begin, end, c_.train, c_.guard, ranks,
+                                              q_.data(), never_max_, mask) != end)
+      rank_cells_u8(x, bins, begin, end, mask);
+  }
+
+  // The rank of the window of each cell of [begin, end) when those cells lie
+  // within a window's reach of one end of the row, 0 where the window has too
+  // few training cells; null for cells in between. The same for every row of
+  // a scan width, so built once per width: bins [0, reach), then
+  // [bins - reach, bins). Only where the row has full windows (bins > 2 reach).
+  const std::uint8_t* edge_ranks(std::size_t bins, std::size_t begin, std::size_t end) {
+    const std::size_t reach = static_cast<std::size_t>(c_.train + c_.guard);
+    if (edge_rank_bins_ != bins) {
+      const int min_cells = c_.resolved_min_train_cells();
+      edge_rank_.resize(2 * reach);
+      for (std::size_t k = 0; k < 2 * reach; ++k) {
+        const std::size_t i = k < reach ? k : bins - 2 * reach + k;
+        const int n = window_ranges(i, bins, c_.train, c_.guard).cells().total();
+        edge_rank_[k] = static_cast<std::uint8_t>(
+            n < min_cells ? 0 : estimators_[static_cast<std::size_t>(n)].rank);
+      }
+      edge_rank_bins_ = bins;
+    }
+    if (end <= reach) return edge_rank_.data() + begin;
+    if (begin >= bins - reach) return edge_rank_.data() + reach + (begin - (bins - reach));
+    return nullptr;
   }
 
   // OS by rank counting, cell by cell: the k-th smallest of the window is
@@ -638,6 +672,8 @@ class SimdKernel final : public Kernel {
   LimitTest limit_test_;
   std::optional<LineScreen> screen_;
   std::array<std::uint8_t, 256> q_{};
+  std::vector<std::uint8_t> edge_rank_;  ///< edge_ranks(), for rows of edge_rank_bins_
+  std::size_t edge_rank_bins_ = 0;
   int rank_ = 1, never_max_ = -1, level_min_ = 256, kstrongest_lowest_ = 256;
   // Scratch, sized on first use.
   std::vector<std::uint16_t> p16_;

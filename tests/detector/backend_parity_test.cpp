@@ -9,6 +9,7 @@
 #include <array>
 #include <random>
 #include <string>
+#include <utility>
 
 #include "bfar/detector/detector.hpp"
 #include "bfar/core/domain.hpp"
@@ -83,6 +84,16 @@ class BackendParity : public ::testing::TestWithParam<std::string> {
   void SetUp() override { test::skip_unless_supported(GetParam()); }
 };
 
+// The oracle's detections of `scan` (mask only), then the backend's.
+std::pair<Detections, Detections> masks_of(const DetectorConfig& c, const std::string& backend,
+                                           const ScanU8& scan) {
+  const OutputRequest mask_only{true, false, false};
+  std::pair<Detections, Detections> out;
+  Detector(c, scalar_backend(), mask_only).detect(scan.view(), out.first);
+  Detector(c, backend, mask_only).detect(scan.view(), out.second);
+  return out;
+}
+
 // Backends may take another path when maps are requested: test both.
 void expect_uint8_parity(const std::string& backend_name, const OutputRequest& request,
                          std::uint64_t seed) {
@@ -136,11 +147,7 @@ TEST_P(BackendParity, FullSizeScansForEveryEstimator) {
       c.trim_hi = 4;
       c.scale = domain == Domain::raw ? 1.2 : 3.0;
       c.offset = domain == Domain::raw ? 8.0 : 2.0;
-      Detector oracle(c, scalar_backend(), OutputRequest{true, false, false});
-      Detector backend(c, GetParam(), OutputRequest{true, false, false});
-      Detections expected, actual;
-      oracle.detect(scan.view(), expected);
-      backend.detect(scan.view(), actual);
+      const auto [expected, actual] = masks_of(c, GetParam(), scan);
       ASSERT_GT(expected.count(), 0u) << describe(c);
       ASSERT_EQ(actual.mask, expected.mask) << describe(c);
     }
@@ -201,11 +208,7 @@ TEST_P(BackendParity, WideWindowsOnBothSidesOfThe127CellSwitch) {
     const std::size_t bins = static_cast<std::size_t>(pick(2 * c.train, 1500));
     const ScanU8 scan = trial % 2 ? test::navtech_like(3, bins, static_cast<std::uint64_t>(trial))
                                   : test::random_u8(3, bins, static_cast<std::uint64_t>(trial), 0, 40);
-    Detector oracle(c, scalar_backend(), OutputRequest{true, false, false});
-    Detector backend(c, GetParam(), OutputRequest{true, false, false});
-    Detections expected, actual;
-    oracle.detect(scan.view(), expected);
-    backend.detect(scan.view(), actual);
+    const auto [expected, actual] = masks_of(c, GetParam(), scan);
     ASSERT_EQ(actual.mask, expected.mask) << "trial " << trial << ": " << describe(c) << " on 3x" << bins;
   }
 }
@@ -248,11 +251,7 @@ TEST_P(BackendParity, CellsAtTheThresholdEdge) {
         bool detected = false, missed = false;
         for (int step = -3; step <= 3; ++step) {
           c.offset = v - c.scale * z + step * ulp;
-          Detector oracle(c, scalar_backend(), OutputRequest{true, false, false});
-          Detector backend(c, GetParam(), OutputRequest{true, false, false});
-          Detections expected, actual;
-          oracle.detect(scan.view(), expected);
-          backend.detect(scan.view(), actual);
+          const auto [expected, actual] = masks_of(c, GetParam(), scan);
           ASSERT_EQ(actual.mask, expected.mask) << describe(c) << ", x " << x << ", y " << y;
           (expected.mask[bins / 2] ? detected : missed) = true;
         }
@@ -278,17 +277,46 @@ TEST_P(BackendParity, OsCellsBelowEveryThresholdStayUndetected) {
       ScanU8 scan = ScanU8::zeros(4, 900);
       for (std::size_t i = 0; i < scan.data.size(); i += 7)
         scan.data[i] = static_cast<std::uint8_t>(std::min<std::size_t>(255, 60 + 3 * (i % 67)));
-      Detector oracle(c, scalar_backend(), OutputRequest{true, false, false});
-      Detector backend(c, GetParam(), OutputRequest{true, false, false});
-      Detections expected, actual;
-      oracle.detect(scan.view(), expected);
-      backend.detect(scan.view(), actual);
+      const auto [expected, actual] = masks_of(c, GetParam(), scan);
       ASSERT_EQ(actual.mask, expected.mask) << describe(c);
       if (offset > 255.0) {
         EXPECT_EQ(expected.count(), 0u) << describe(c);
       }
     }
   }
+}
+
+// OS at the range ends, where each cell's window is cut short and has its
+// own rank: bright rows with saturated cells next to both ends, and a < 1
+// so the levels q[x] reach 254 and 255 (a window bin outside the row must
+// count as no bin at every level), ranks and minimum cell counts drawn so
+// some end cells have too few training cells.
+TEST_P(BackendParity, OsRangeEndsAtTheTopLevels) {
+  std::mt19937_64 rng(2718);
+  const auto pick = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  std::size_t top_level_cuts = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    DetectorConfig c;
+    c.estimator = EstimatorKind::os;
+    c.domain = trial % 3 == 0 ? Domain::amplitude : Domain::raw;
+    c.train = pick(1, 40);
+    c.guard = pick(0, 3);
+    c.rank = pick(1, 2 * c.train);
+    c.min_train_cells = pick(1, 2 * c.train);
+    c.scale = std::uniform_real_distribution<double>(0.8, 1.0)(rng);
+    c.offset = std::uniform_real_distribution<double>(0.0, 1.5)(rng);
+    const std::size_t reach = static_cast<std::size_t>(c.train + c.guard);
+    const std::size_t bins = 2 * reach + static_cast<std::size_t>(pick(1, 200));
+    ScanU8 scan = ScanU8::zeros(3, bins);
+    for (std::uint8_t& x : scan.data) {
+      const int r = pick(0, 9);
+      x = static_cast<std::uint8_t>(r < 3 ? 255 : r < 5 ? 254 : pick(200, 253));
+    }
+    const auto [expected, actual] = masks_of(c, GetParam(), scan);
+    ASSERT_EQ(actual.mask, expected.mask) << "trial " << trial << ": " << describe(c) << " on 3x" << bins;
+    top_level_cuts += expected.count();
+  }
+  EXPECT_GT(top_level_cuts, 0u) << "no cell passed: the test reached no level";
 }
 
 // float32: a cell may differ from the oracle only if its value lies within
