@@ -616,47 +616,45 @@ class SimdKernel final : public Kernel {
 
   // ---- output --------------------------------------------------------------------
 
-  // Points from the 0/1 mask bytes of bins [g0, g1), in bin order: 32 bytes
-  // are skipped at once when empty; in a word each set byte is a single bit
-  // (bit 8k), so its set bits are visited without a branch per byte.
-  // Whether 32 mask bytes are all 0: two vector compares where SSE2 is the
-  // baseline (x86-64), four 8-byte words otherwise.
-  static bool all_zero32(const std::uint8_t* p) noexcept {
+  // Points from the 0/1 mask bytes of bins [g0, g1), in bin order: the bits
+  // of 32 mask bytes at a time, a loop over the set ones, each point written
+  // through a pointer into a row-sized scratch that is appended to the
+  // points at once (not a capacity check and a store of the vector's end per
+  // point, nor a branch per 8 bytes).
+  static std::uint32_t bits32(const std::uint8_t* p) noexcept {
 #if defined(__SSE2__)
-    const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
-    const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16));
-    return _mm_movemask_epi8(_mm_cmpeq_epi8(_mm_or_si128(a, b), _mm_setzero_si128())) == 0xFFFF;
+    const __m128i zero = _mm_setzero_si128();
+    const auto low = static_cast<std::uint32_t>(_mm_movemask_epi8(
+        _mm_cmpeq_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)), zero)));
+    const auto high = static_cast<std::uint32_t>(_mm_movemask_epi8(
+        _mm_cmpeq_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16)), zero)));
+    return ~(low | high << 16);
 #else
-    std::uint64_t words[4];
-    std::memcpy(words, p, 32);
-    return (words[0] | words[1] | words[2] | words[3]) == 0;
+    std::uint32_t bits = 0;
+    for (std::uint32_t k = 0; k < 32; ++k) bits |= std::uint32_t{p[k] != 0} << k;
+    return bits;
 #endif
   }
 
   template <class T>
-  static void emit(std::size_t a, const T* x, std::size_t g0, std::size_t g1,
-                   const std::uint8_t* mask, Detections& out) {
-    const auto push = [&](std::size_t i) {
-      out.points.push_back({static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(i),
-                            static_cast<float>(x[i])});
+  void emit(std::size_t a, const T* x, std::size_t g0, std::size_t g1, const std::uint8_t* mask,
+            Detections& out) {
+    if (row_points_.size() < g1 - g0) row_points_.resize(g1 - g0);
+    Detection* const first = row_points_.data();
+    Detection* w = first;
+    const auto azimuth = static_cast<std::uint32_t>(a);
+    const auto put = [&](std::size_t base, std::uint32_t bits) {
+      for (; bits != 0; bits &= bits - 1) {
+        const std::size_t bin = base + static_cast<std::size_t>(__builtin_ctz(bits));
+        *w++ = {azimuth, static_cast<std::uint32_t>(bin), static_cast<float>(x[bin])};
+      }
     };
     std::size_t i = g0;
-    for (; i + 32 <= g1; i += 32) {
-      if (all_zero32(mask + i)) continue;  // the common case
-      std::uint64_t words[4];
-      std::memcpy(words, mask + i, 32);
-      for (std::size_t k = 0; k < 4; ++k)
-        for (std::uint64_t word = words[k]; word != 0; word &= word - 1)
-          push(i + 8 * k + static_cast<std::size_t>(__builtin_ctzll(word) >> 3));
-    }
-    for (; i + 8 <= g1; i += 8) {
-      std::uint64_t word;
-      std::memcpy(&word, mask + i, 8);
-      for (; word != 0; word &= word - 1)
-        push(i + static_cast<std::size_t>(__builtin_ctzll(word) >> 3));
-    }
-    for (; i < g1; ++i)
-      if (mask[i]) push(i);
+    for (; i + 32 <= g1; i += 32) put(i, bits32(mask + i));
+    std::uint32_t tail = 0;  // the last bins, fewer than 32
+    for (std::size_t k = i; k < g1; ++k) tail |= std::uint32_t{mask[k] != 0} << (k - i);
+    put(i, tail);
+    out.points.insert(out.points.end(), first, w);
   }
 
   DetectorConfig c_;
@@ -684,6 +682,7 @@ class SimdKernel final : public Kernel {
   std::vector<std::uint8_t> side_max_, side_min_, scan_forward_, scan_backward_;
   std::vector<double> mapped_, window_f64_;
   std::vector<std::size_t> candidates_;
+  std::vector<Detection> row_points_;  ///< emit()'s scratch, a row of points
 };
 
 class SimdBackend final : public Backend {
