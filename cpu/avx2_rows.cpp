@@ -241,6 +241,17 @@ struct Q256 {
     const __m256i hi = _mm256_blendv_epi8(quarter[2], quarter[3], bit6);
     return _mm256_blendv_epi8(lo, hi, x);
   }
+  // The same where every lane is below 64: the first four tables (about a
+  // quarter of the instructions; most cells under test are below 64).
+  __m256i below64(__m256i x) const {
+    const __m256i low = _mm256_and_si256(x, _mm256_set1_epi8(0x0F));
+    const __m256i bit4 = _mm256_slli_epi16(x, 3), bit5 = _mm256_slli_epi16(x, 2);
+    const __m256i h0 = _mm256_blendv_epi8(_mm256_shuffle_epi8(t[0], low),
+                                          _mm256_shuffle_epi8(t[1], low), bit4);
+    const __m256i h1 = _mm256_blendv_epi8(_mm256_shuffle_epi8(t[2], low),
+                                          _mm256_shuffle_epi8(t[3], low), bit4);
+    return _mm256_blendv_epi8(h0, h1, bit5);
+  }
 };
 
 // count - (x_j > level ? -1 : 0) on bytes biased by 0x80, where the signed
@@ -269,7 +280,8 @@ inline __m256i rank_hits(const Q256& lookup, const std::uint8_t* cut_cells, cons
   const __m256i cut = load8(cut_cells);
   const __m256i possible = _mm256_cmpeq_epi8(_mm256_max_epu8(cut, floor), cut);  // cut >= floor
   if (_mm256_testz_si256(possible, possible)) return possible;  // all zero: nothing can pass
-  const __m256i level = lookup(cut);
+  const bool below64 = _mm256_testz_si256(cut, _mm256_set1_epi8(static_cast<char>(0xC0)));
+  const __m256i level = below64 ? lookup.below64(cut) : lookup(cut);
   const __m256i bias = _mm256_set1_epi8(static_cast<char>(0x80));
   const __m256i level_b = _mm256_xor_si256(level, bias);
   const auto add = [&](__m256i count, const std::uint8_t* cell) {
@@ -296,15 +308,22 @@ inline __m256i rank_hits(const Q256& lookup, const std::uint8_t* cut_cells, cons
       if (_mm256_testz_si256(open, open)) return _mm256_setzero_si256();
     }
   }
-  for (; j + 2 <= t; j += 2) {
-    c0 = add(c0, left_end - j);
-    c1 = add(c1, left_end - j - 1);
-    c2 = add(c2, right + j);
-    c3 = add(c3, right + j + 1);
+  // The rest in any order (a count): the left window's first t - j cells,
+  // the right window's cells from j, indexed upwards from two pointers so
+  // the loop unrolls into plain loads.
+  const std::size_t rest = t - j;
+  const std::uint8_t* const far_right = right + j;
+  std::size_t k = 0;
+#pragma GCC unroll 4
+  for (; k + 2 <= rest; k += 2) {
+    c0 = add(c0, left + k);
+    c1 = add(c1, left + k + 1);
+    c2 = add(c2, far_right + k);
+    c3 = add(c3, far_right + k + 1);
   }
-  if (j < t) {
-    c0 = add(c0, left_end - j);
-    c2 = add(c2, right + j);
+  if (k < rest) {
+    c0 = add(c0, left + k);
+    c2 = add(c2, far_right + k);
   }
   const __m256i total = _mm256_add_epi8(_mm256_add_epi8(c0, c1), _mm256_add_epi8(c2, c3));
   const __m256i hit = Biased ? _mm256_cmpeq_epi8(_mm256_min_epu8(total, need), total)   // total <= need
