@@ -5,7 +5,7 @@
 #include "bfar/cpu/row_ops.hpp"
 
 #pragma GCC push_options
-#pragma GCC target("avx2,fma,bmi2")
+#pragma GCC target("avx2,fma,bmi,bmi2,popcnt")
 // After the target pragma: the dispatch templates are compiled for this ISA too.
 #include "bfar/cpu/row_dispatch.hpp"
 
@@ -331,12 +331,36 @@ inline __m256i rank_hits(const Q256& lookup, const std::uint8_t* cut_cells, cons
   return _mm256_and_si256(hit, possible);
 }
 
+// Below this many candidates (cells above never_max) in a vector of 32,
+// each candidate's window is counted on its own: one load, compare and
+// popcount per side (windows of up to 32 cells), about 16 instructions a
+// candidate against some 120 for the vector's lookup and count.
+constexpr int kSparseCandidates = 4;
+
+// One candidate at a time, on biased bytes: the cells of a side above the
+// candidate's level are the set bits of one compare's mask.
+struct SparseRank {
+  const std::uint8_t* q = nullptr;  ///< null: no sparse path (windows over 32 cells a side)
+  std::uint32_t side = 0;           ///< the low t bits
+  int most_above = 0;               ///< 2t - rank
+  std::uint8_t passes(std::uint8_t x, const std::uint8_t* left, const std::uint8_t* right) const {
+    const __m256i level = _mm256_set1_epi8(static_cast<char>(q[x] ^ 0x80u));
+    const auto above = [&](const std::uint8_t* cells) {
+      const auto bits = static_cast<std::uint32_t>(
+          _mm256_movemask_epi8(_mm256_cmpgt_epi8(load8(cells), level)));
+      return __builtin_popcount(bits & side);
+    };
+    return static_cast<std::uint8_t>(above(left) + above(right) <= most_above);
+  }
+};
+
 // Cells [lo, hi) in whole vectors of 32, the last one overlapping; `left(i)`
-// and `right(i)` give the windows of the vector at i.
+// and `right(i)` give the windows of the vector at i. With Biased, vectors
+// with few candidates take `sparse` where it has a table.
 template <bool Biased, class Left, class Right>
 std::size_t rank_vectors(const std::uint8_t* x, std::size_t lo, std::size_t hi, std::size_t t,
                          const Q256& lookup, __m256i need, int never_max, Left left, Right right,
-                         std::uint8_t* mask) {
+                         const SparseRank& sparse, std::uint8_t* mask) {
   const __m256i one = _mm256_set1_epi8(1);
   // Cells up to never_max are never detections (q says 0 for them): the floor is never_max + 1.
   const __m256i floor = _mm256_set1_epi8(static_cast<char>(never_max + 1));
@@ -345,6 +369,21 @@ std::size_t rank_vectors(const std::uint8_t* x, std::size_t lo, std::size_t hi, 
     if (i + 32 > hi) {  // one overlapping vector instead of a scalar tail
       if (hi - lo < 32) break;
       i = hi - 32;
+    }
+    if constexpr (Biased) {
+      if (sparse.q != nullptr) {
+        const __m256i cut = load8(x + i);
+        const auto candidates = static_cast<std::uint32_t>(
+            _mm256_movemask_epi8(_mm256_cmpeq_epi8(_mm256_max_epu8(cut, floor), cut)));
+        if (__builtin_popcount(candidates) <= kSparseCandidates) {
+          _mm256_storeu_si256(reinterpret_cast<__m256i*>(mask + i), _mm256_setzero_si256());
+          for (std::uint32_t c = candidates; c != 0; c &= c - 1) {
+            const std::size_t k = static_cast<std::size_t>(__builtin_ctz(c));
+            mask[i + k] = sparse.passes(x[i + k], left(i) + k, right(i) + k);
+          }
+          continue;
+        }
+      }
     }
     const __m256i hit = rank_hits<Biased>(lookup, x + i, left(i), right(i), t, need, floor);
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(mask + i), _mm256_and_si256(hit, one));
@@ -369,11 +408,14 @@ std::size_t rank_test_u8(const std::uint8_t* x, std::size_t lo, std::size_t hi, 
     const __m256i need = _mm256_set1_epi8(static_cast<char>(rank));
     return rank_vectors<false>(
         x, lo, hi, t, lookup, need, never_max, [&](std::size_t i) { return x + i - g - t; },
-        [&](std::size_t i) { return x + i + g + 1; }, mask);
+        [&](std::size_t i) { return x + i + g + 1; }, SparseRank{}, mask);
   }
   alignas(32) std::uint8_t biased[kRankChunk + 32 + 2 * kRankReach + 32];
   const __m256i bias = _mm256_set1_epi8(static_cast<char>(0x80));
   const __m256i most_above = _mm256_set1_epi8(static_cast<char>(2 * train - rank));
+  // Reads up to 32 - t bytes past a window's end: within the copy's slack.
+  SparseRank sparse;
+  if (t <= 32) sparse = {q, t == 32 ? ~0u : (1u << t) - 1u, 2 * train - rank};
   for (std::size_t c0 = lo; c0 < hi;) {
     const std::size_t c1 = hi - c0 < kRankChunk + 32 ? hi : c0 + kRankChunk;
     const std::size_t base = c0 - g - t, n = c1 + g + t - base;  // the chunk's window cells
@@ -384,7 +426,7 @@ std::size_t rank_test_u8(const std::uint8_t* x, std::size_t lo, std::size_t hi, 
     rank_vectors<true>(
         x, c0, c1, t, lookup, most_above, never_max,
         [&](std::size_t i) { return biased + (i - g - t - base); },
-        [&](std::size_t i) { return biased + (i + g + 1 - base); }, mask);
+        [&](std::size_t i) { return biased + (i + g + 1 - base); }, sparse, mask);
     c0 = c1;
   }
   return hi;

@@ -286,6 +286,27 @@ TEST_P(BackendParity, OsCellsBelowEveryThresholdStayUndetected) {
   }
 }
 
+// OS on Oxford-size scans with windows on both sides of 32 cells a side,
+// where the vector backends count a few candidates one by one (one 32-byte
+// load per side) instead of the whole vector.
+TEST_P(BackendParity, OsWindowsAroundThe32CellSide) {
+  const ScanU8 scan = test::navtech_like(12, 3768, 21);
+  for (const int train : {1, 8, 31, 32, 33, 64}) {
+    for (const int rank : {1, train, 2 * train}) {
+      DetectorConfig c;
+      c.estimator = EstimatorKind::os;
+      c.train = train;
+      c.guard = 2;
+      c.rank = rank;
+      c.scale = 1.0;
+      c.offset = 20.0;
+      const auto [expected, actual] = masks_of(c, GetParam(), scan);
+      ASSERT_GT(expected.count(), 0u) << describe(c);
+      ASSERT_EQ(actual.mask, expected.mask) << describe(c);
+    }
+  }
+}
+
 // OS at the range ends, where each cell's window is cut short and has its
 // own rank: bright rows with saturated cells next to both ends, and a < 1
 // so the levels q[x] reach 254 and 255 (a window bin outside the row must
