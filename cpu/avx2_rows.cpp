@@ -227,30 +227,25 @@ struct Q256 {
     for (int h = 0; h < 16; ++h)
       t[h] = _mm256_broadcastsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(q + 16 * h)));
   }
+  // q[x] from the tables 4k .. 4k + 3 (bits 4 and 5 of x pick one).
+  __m256i quarter(int k, __m256i low, __m256i bit4, __m256i bit5) const {
+    const __m256i a = _mm256_blendv_epi8(_mm256_shuffle_epi8(t[4 * k], low),
+                                         _mm256_shuffle_epi8(t[4 * k + 1], low), bit4);
+    const __m256i b = _mm256_blendv_epi8(_mm256_shuffle_epi8(t[4 * k + 2], low),
+                                         _mm256_shuffle_epi8(t[4 * k + 3], low), bit4);
+    return _mm256_blendv_epi8(a, b, bit5);
+  }
   __m256i operator()(__m256i x) const {
     const __m256i low = _mm256_and_si256(x, _mm256_set1_epi8(0x0F));
-    const __m256i bit4 = _mm256_slli_epi16(x, 3), bit5 = _mm256_slli_epi16(x, 2),
-                  bit6 = _mm256_slli_epi16(x, 1);
-    __m256i half[8];
-    for (int k = 0; k < 8; ++k)
-      half[k] = _mm256_blendv_epi8(_mm256_shuffle_epi8(t[2 * k], low),
-                                   _mm256_shuffle_epi8(t[2 * k + 1], low), bit4);
-    __m256i quarter[4];
-    for (int k = 0; k < 4; ++k) quarter[k] = _mm256_blendv_epi8(half[2 * k], half[2 * k + 1], bit5);
-    const __m256i lo = _mm256_blendv_epi8(quarter[0], quarter[1], bit6);
-    const __m256i hi = _mm256_blendv_epi8(quarter[2], quarter[3], bit6);
-    return _mm256_blendv_epi8(lo, hi, x);
-  }
-  // The same where every lane is below 64: the first four tables (about a
-  // quarter of the instructions; most cells under test are below 64).
-  __m256i below64(__m256i x) const {
-    const __m256i low = _mm256_and_si256(x, _mm256_set1_epi8(0x0F));
     const __m256i bit4 = _mm256_slli_epi16(x, 3), bit5 = _mm256_slli_epi16(x, 2);
-    const __m256i h0 = _mm256_blendv_epi8(_mm256_shuffle_epi8(t[0], low),
-                                          _mm256_shuffle_epi8(t[1], low), bit4);
-    const __m256i h1 = _mm256_blendv_epi8(_mm256_shuffle_epi8(t[2], low),
-                                          _mm256_shuffle_epi8(t[3], low), bit4);
-    return _mm256_blendv_epi8(h0, h1, bit5);
+    // Most cells under test are below 64, where the first four tables
+    // suffice: a quarter of the instructions.
+    if (_mm256_testz_si256(x, _mm256_set1_epi8(static_cast<char>(0xC0))))
+      return quarter(0, low, bit4, bit5);
+    const __m256i bit6 = _mm256_slli_epi16(x, 1);
+    const __m256i lo = _mm256_blendv_epi8(quarter(0, low, bit4, bit5), quarter(1, low, bit4, bit5), bit6);
+    const __m256i hi = _mm256_blendv_epi8(quarter(2, low, bit4, bit5), quarter(3, low, bit4, bit5), bit6);
+    return _mm256_blendv_epi8(lo, hi, x);
   }
 };
 
@@ -274,14 +269,16 @@ inline __m256i tally_above(__m256i count, __m256i xj_biased, __m256i level_biase
 // the first and 86 % by the second.
 constexpr std::size_t kScreen = 8;
 
+// The lanes of `cut` that can pass at all: cut >= floor (= never_max + 1).
+inline __m256i possible_cells(__m256i cut, __m256i floor) {
+  return _mm256_cmpeq_epi8(_mm256_max_epu8(cut, floor), cut);
+}
+
 template <bool Biased>
-inline __m256i rank_hits(const Q256& lookup, const std::uint8_t* cut_cells, const std::uint8_t* left,
-                         const std::uint8_t* right, std::size_t t, __m256i need, __m256i floor) {
-  const __m256i cut = load8(cut_cells);
-  const __m256i possible = _mm256_cmpeq_epi8(_mm256_max_epu8(cut, floor), cut);  // cut >= floor
+inline __m256i rank_hits(const Q256& lookup, __m256i cut, __m256i possible, const std::uint8_t* left,
+                         const std::uint8_t* right, std::size_t t, __m256i need) {
   if (_mm256_testz_si256(possible, possible)) return possible;  // all zero: nothing can pass
-  const bool below64 = _mm256_testz_si256(cut, _mm256_set1_epi8(static_cast<char>(0xC0)));
-  const __m256i level = below64 ? lookup.below64(cut) : lookup(cut);
+  const __m256i level = lookup(cut);
   const __m256i bias = _mm256_set1_epi8(static_cast<char>(0x80));
   const __m256i level_b = _mm256_xor_si256(level, bias);
   const auto add = [&](__m256i count, const std::uint8_t* cell) {
@@ -370,11 +367,10 @@ std::size_t rank_vectors(const std::uint8_t* x, std::size_t lo, std::size_t hi, 
       if (hi - lo < 32) break;
       i = hi - 32;
     }
+    const __m256i cut = load8(x + i), possible = possible_cells(cut, floor);
     if constexpr (Biased) {
       if (sparse.q != nullptr) {
-        const __m256i cut = load8(x + i);
-        const auto candidates = static_cast<std::uint32_t>(
-            _mm256_movemask_epi8(_mm256_cmpeq_epi8(_mm256_max_epu8(cut, floor), cut)));
+        const auto candidates = static_cast<std::uint32_t>(_mm256_movemask_epi8(possible));
         if (__builtin_popcount(candidates) <= kSparseCandidates) {
           _mm256_storeu_si256(reinterpret_cast<__m256i*>(mask + i), _mm256_setzero_si256());
           for (std::uint32_t c = candidates; c != 0; c &= c - 1) {
@@ -385,7 +381,7 @@ std::size_t rank_vectors(const std::uint8_t* x, std::size_t lo, std::size_t hi, 
         }
       }
     }
-    const __m256i hit = rank_hits<Biased>(lookup, x + i, left(i), right(i), t, need, floor);
+    const __m256i hit = rank_hits<Biased>(lookup, cut, possible, left(i), right(i), t, need);
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(mask + i), _mm256_and_si256(hit, one));
   }
   return i;
@@ -470,8 +466,9 @@ std::size_t rank_edge_u8(const std::uint8_t* x, std::size_t bins, std::size_t lo
     __builtin_memcpy(ranks, rank + (i - lo), n);
     const __m256i rk = _mm256_load_si256(reinterpret_cast<const __m256i*>(ranks));
     const std::uint8_t* right = around + r + static_cast<std::size_t>(guard) + 1;
-    const __m256i hit =
-        rank_hits<true>(lookup, cut, around, right, t, _mm256_sub_epi8(cells, rk), floor);
+    const __m256i cut_cells = load8(cut);
+    const __m256i hit = rank_hits<true>(lookup, cut_cells, possible_cells(cut_cells, floor), around,
+                                        right, t, _mm256_sub_epi8(cells, rk));
     const __m256i estimated = _mm256_andnot_si256(_mm256_cmpeq_epi8(rk, zero), hit);
     _mm256_store_si256(reinterpret_cast<__m256i*>(out), _mm256_and_si256(estimated, one));
     __builtin_memcpy(mask + i, out, n);

@@ -265,25 +265,22 @@ struct Q256 {
     for (int h = 0; h < 16; ++h)
       t[h] = _mm512_broadcast_i32x4(_mm_loadu_si128(reinterpret_cast<const __m128i*>(q + 16 * h)));
   }
-  __m512i operator()(__m512i x) const {
+  // q[x] from the first `Tables` tables (high nibbles 0 .. Tables - 1).
+  template <int Tables>
+  __m512i first(__m512i x) const {
     const __m512i nibble = _mm512_set1_epi8(0x0F);
     const __m512i low = _mm512_and_si512(x, nibble);
     const __m512i high = _mm512_and_si512(_mm512_srli_epi16(x, 4), nibble);
-    __m512i r = _mm512_setzero_si512();
-    for (int h = 0; h < 16; ++h)
+    __m512i r = _mm512_shuffle_epi8(t[0], low);
+    for (int h = 1; h < Tables; ++h)
       r = _mm512_mask_mov_epi8(r, _mm512_cmpeq_epi8_mask(high, _mm512_set1_epi8(static_cast<char>(h))),
                                _mm512_shuffle_epi8(t[h], low));
     return r;
   }
-  // The same where every lane is below 64: the first four tables.
-  __m512i below64(__m512i x) const {
-    const __m512i low = _mm512_and_si512(x, _mm512_set1_epi8(0x0F));
-    const __m512i high = _mm512_srli_epi16(_mm512_andnot_si512(_mm512_set1_epi8(0x0F), x), 4);
-    __m512i r = _mm512_shuffle_epi8(t[0], low);
-    for (int h = 1; h < 4; ++h)
-      r = _mm512_mask_mov_epi8(r, _mm512_cmpeq_epi8_mask(high, _mm512_set1_epi8(static_cast<char>(h))),
-                               _mm512_shuffle_epi8(t[h], low));
-    return r;
+  // Most cells under test are below 64, where the first four tables suffice.
+  __m512i operator()(__m512i x) const {
+    if (_mm512_test_epi8_mask(x, _mm512_set1_epi8(static_cast<char>(0xC0))) == 0) return first<4>(x);
+    return first<16>(x);
   }
 };
 
@@ -334,8 +331,7 @@ std::size_t rank_test_u8(const std::uint8_t* x, std::size_t lo, std::size_t hi, 
       }
       continue;
     }
-    const bool below64 = _mm512_test_epi8_mask(cut, _mm512_set1_epi8(static_cast<char>(0xC0))) == 0;
-    const __m512i level = below64 ? lookup.below64(cut) : lookup(cut);
+    const __m512i level = lookup(cut);
     // Four independent counts (each side split in two) in registers, so the
     // additions are not one serial chain.
     __m512i c0 = _mm512_setzero_si512(), c1 = c0, c2 = c0, c3 = c0;

@@ -331,9 +331,8 @@ class SimdKernel final : public Kernel {
       edge_rank_.resize(2 * reach);
       for (std::size_t k = 0; k < 2 * reach; ++k) {
         const std::size_t i = k < reach ? k : bins - 2 * reach + k;
-        const int n = window_ranges(i, bins, c_.train, c_.guard).cells().total();
         edge_rank_[k] = static_cast<std::uint8_t>(
-            n < min_cells ? 0 : estimators_[static_cast<std::size_t>(n)].rank);
+            rank_of_window(window_ranges(i, bins, c_.train, c_.guard).cells().total(), min_cells));
       }
       edge_rank_bins_ = bins;
     }
@@ -350,15 +349,21 @@ class SimdKernel final : public Kernel {
     const int min_cells = c_.resolved_min_train_cells();
     for (std::size_t i = begin; i < end; ++i) {
       const WindowRanges w = window_ranges(i, bins, c_.train, c_.guard);
-      const int n = w.cells().total();
+      const int rank = rank_of_window(w.cells().total(), min_cells);
       mask[i] = 0;
-      if (n < min_cells || x[i] <= never_max_) continue;
+      if (rank == 0 || x[i] <= never_max_) continue;
       const std::uint8_t level = q_[x[i]];
       int count = 0;
       for (std::size_t j = w.left_begin; j < w.left_end; ++j) count += x[j] <= level;
       for (std::size_t j = w.right_begin; j < w.right_end; ++j) count += x[j] <= level;
-      mask[i] = count >= estimators_[static_cast<std::size_t>(n)].rank;
+      mask[i] = count >= rank;
     }
+  }
+
+  // OS: the rank of a window of n training cells, 0 when n is below
+  // min_cells (no estimate; ranks are validated to be >= 1).
+  int rank_of_window(int n, int min_cells) const {
+    return n < min_cells ? 0 : estimators_[static_cast<std::size_t>(n)].rank;
   }
 
   // TM on full windows [f0, f1). The reference adds the fixed-point values
@@ -630,10 +635,14 @@ class SimdKernel final : public Kernel {
         _mm_cmpeq_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16)), zero)));
     return ~(low | high << 16);
 #else
-    std::uint32_t bits = 0;
-    for (std::uint32_t k = 0; k < 32; ++k) bits |= std::uint32_t{p[k] != 0} << k;
-    return bits;
+    return bits_of(p, 32);
 #endif
+  }
+  // The same for the first n <= 32 bytes, one at a time.
+  static std::uint32_t bits_of(const std::uint8_t* p, std::size_t n) noexcept {
+    std::uint32_t bits = 0;
+    for (std::size_t k = 0; k < n; ++k) bits |= std::uint32_t{p[k] != 0} << k;
+    return bits;
   }
 
   template <class T>
@@ -651,9 +660,7 @@ class SimdKernel final : public Kernel {
     };
     std::size_t i = g0;
     for (; i + 32 <= g1; i += 32) put(i, bits32(mask + i));
-    std::uint32_t tail = 0;  // the last bins, fewer than 32
-    for (std::size_t k = i; k < g1; ++k) tail |= std::uint32_t{mask[k] != 0} << (k - i);
-    put(i, tail);
+    put(i, bits_of(mask + i, g1 - i));  // the last bins, fewer than 32
     out.points.insert(out.points.end(), first, w);
   }
 
