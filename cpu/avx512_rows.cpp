@@ -188,17 +188,6 @@ std::size_t line_screen_u16(const std::uint8_t* x, const std::uint16_t* p, std::
 
 // 64 cells per step: one compare into a mask register finds the candidates
 // (a few percent of a Navtech row), and only its set bits are visited.
-void histogram_at_least_u8(const std::uint8_t* x, std::size_t n, std::uint8_t low,
-                           std::uint32_t* histogram) {
-  const __m512i floor = _mm512_set1_epi8(static_cast<char>(low));
-  std::size_t i = 0;
-  for (; i + 64 <= n; i += 64)
-    for (__mmask64 bits = _mm512_cmpge_epu8_mask(_mm512_loadu_si512(x + i), floor); bits != 0; bits &= bits - 1)
-      ++histogram[x[i + static_cast<std::size_t>(_tzcnt_u64(bits))]];
-  for (; i < n; ++i)
-    if (x[i] >= low) ++histogram[x[i]];
-}
-
 // Gather fixed[x] for eight cells, scan them in the register (three shifted
 // adds: lane i gets the lanes i-1, i-2..i-3, i-4..i-7), add the running total.
 void prefix_u64(const std::uint8_t* x, std::size_t n, const std::uint64_t* fixed,
@@ -456,10 +445,15 @@ std::size_t direct_test_f64(const double* v, std::size_t lo, std::size_t hi, int
 
 }  // namespace
 
+// k-strongest's histogram is AVX2's: on a Skylake-SP Xeon the same loop over
+// 64-lane compares ran kstrongest 22 % slower on the benchmark's scans (2.19
+// against 1.71 ms, medians of 5 interleaved rounds) and 29 % on the real
+// Oxford clip (`bfar bench --input`: 3.10 against 2.21), where nothing else
+// in that detector runs in 512-bit registers.
 const RowOps& avx512_row_ops() {
   static const RowOps ops{prefix_u16,   limit_test_u16, prefix_u64,      limit_test_u64,
                           rank_test_u8, rank_edge_u8,   direct_test_f64, line_screen_u16,
-                          histogram_at_least_u8,        /*screen_raw=*/false};
+                          avx2_row_ops().histogram_at_least_u8, /*screen_raw=*/false};
   return ops;
 }
 
