@@ -65,6 +65,8 @@ nlohmann::json to_json(const bench::Setup& s) {
           {"min_time_s", s.min_time_s},
           {"time", "real (wall clock), per scan"},
           {"scan", {{"azimuths", s.azimuths}, {"bins", s.bins}}},
+          {"input", s.input_source},
+          {"base_scans", s.base_scans},
           {"input_stats",
            {{"mean", s.input.mean},
             {"stddev", s.input.stddev},
@@ -122,7 +124,9 @@ void print_table(const bench::Report& report, std::ostream& out) {
   out << "bfar bench: " << m.cpu_model << ", " << m.logical_cpus << " logical CPUs ("
       << m.threads_available << " usable), caches" << caches << "\n"
       << "  " << m.compiler << "; " << m.build << "; " << m.date_utc << "\n"
-      << "  scans " << s.azimuths << " x " << s.bins << " (mean " << std::fixed
+      << "  scans " << s.azimuths << " x " << s.bins << ", "
+      << (s.input_source == "simulated" ? std::string("simulated") : "recorded in " + s.input_source)
+      << ", " << s.base_scans << " distinct (mean " << std::fixed
       << std::setprecision(1) << s.input.mean << ", " << 100.0 * s.input.zero_fraction
       << " % zeros, p99 " << s.input.p99 << std::defaultfloat << "), rotated pools of "
       << s.pool_scans_u8 << " uint8 / " << s.pool_scans_f32 << " float32 scans ("
@@ -203,6 +207,10 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--pool-mib", o->pool_mib,
                   "MiB of rotated input scans per input type [default: max(64, 1.5 x LLC)]")
       ->check(CLI::Range(1.0, 65536.0));
+  cmd->add_option("--input", o->bench.input_dir,
+                  "Folder of recorded uint8 400 x 3768 scans (e.g. an Oxford radar/ folder) to "
+                  "run on instead of the simulated ones")
+      ->check(CLI::ExistingDirectory);
   cmd->add_flag("--json", o->json, "Print JSON on stdout, nothing else");
   cmd->add_flag("--quiet", o->quiet, "No progress lines on stderr");
   cmd->callback([o] { run_bench(*o); });

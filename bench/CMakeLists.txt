@@ -24,7 +24,7 @@ bfar_library(bench INTERNAL SOURCES
   roofline.hpp
   suite.hpp
   system_info.hpp
-  DEPS bfar::detector benchmark::benchmark)
+  DEPS bfar::detector bfar::io benchmark::benchmark)
 # Record the build flags in the benchmark's machine description.
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bfar_build_type)
 target_compile_definitions(bfar_bench PRIVATE

@@ -11,9 +11,12 @@
 // defaults: one repetition of at least 0.5 s). Benchmark names:
 // <case>/<backend>, <case>/<backend>/threads:<n>, <case>/naive,
 // roofline/uint8, roofline/float32. Inputs are built the first time a
-// benchmark that needs them runs, outside its timed loop.
+// benchmark that needs them runs, outside its timed loop; with
+// BFAR_BENCH_INPUT=DIR they are built from the recorded scans in DIR
+// (BenchOptions::input_dir), e.g. the real Oxford clip's radar/ folder.
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
 #include <exception>
 #include <iostream>
 
@@ -27,8 +30,10 @@ int main(int argc, char** argv) {
     options.repetitions = 0;            // from --benchmark_repetitions
     options.min_time_s = 0.0;           // from --benchmark_min_time
     options.warmup_s = 0.0;             // from --benchmark_min_warmup_time
+    if (const char* dir = std::getenv("BFAR_BENCH_INPUT")) options.input_dir = dir;
     bfar::bench::Suite suite(options);
     suite.register_benchmarks();
+    benchmark::AddCustomContext("bfar_input", options.input_dir.empty() ? "simulated" : options.input_dir);
     benchmark::AddCustomContext("bfar_supported_backends", [] {
       std::string names;
       for (const auto& b : bfar::bench::describe_machine().supported_backends)

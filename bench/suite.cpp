@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <filesystem>
 #include <map>
 #include <set>
 #include <span>
@@ -18,6 +19,7 @@
 #include "bfar/detector/batch_detector.hpp"
 #include "bfar/detector/detector.hpp"
 #include "bfar/detector/registry.hpp"
+#include "bfar/io/any_scan.hpp"
 
 namespace bfar::bench {
 namespace {
@@ -91,14 +93,41 @@ struct Suite::State {
     return std::max<std::size_t>({n, 2 * max_batch, 2});
   }
 
-  /// Row `a` of pool scan `k`: base scan k mod 8 rotated by a multiple of 37
-  /// azimuths (coprime with 400), so every pool scan is distinct.
+  /// Row `a` of pool scan `k`: base scan k mod n (n = 8 simulated ones, or
+  /// the recorded ones) rotated by a multiple of 37 azimuths (coprime with
+  /// 400), so every pool scan is distinct.
   const std::uint8_t* pool_row(std::size_t k, std::size_t a) {
-    while (base.size() < std::min(kBaseScans, k + 1))
-      base.push_back(make_navtech_scan(kSeed + base.size()));
-    const std::size_t shift = (k / kBaseScans) * 37 % kAzimuths;
-    return base[k % kBaseScans].row((a + shift) % kAzimuths);
+    const std::size_t n = recorded ? base.size() : kBaseScans;
+    while (base.size() < std::min(n, k + 1)) base.push_back(make_navtech_scan(kSeed + base.size()));
+    const std::size_t shift = (k / n) * 37 % kAzimuths;
+    return base[k % n].row((a + shift) % kAzimuths);
   }
+
+  /// The base scans from the files of `dir`, in name order (eagerly, so
+  /// that a bad folder fails before anything runs).
+  void load_recorded(const std::string& dir) {
+    namespace fs = std::filesystem;
+    std::vector<fs::path> files;
+    std::error_code ec;
+    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+      if (it->is_regular_file()) files.push_back(it->path());
+    if (ec) throw ConfigError("input", dir, "cannot list the folder: " + ec.message());
+    std::sort(files.begin(), files.end());
+    for (const fs::path& file : files) {
+      io::AnyScanFile read = io::read_any_scan(file);
+      auto* scan = std::get_if<ScanU8>(&read.scan);
+      if (scan == nullptr) throw ConfigError("input", file.string(), "is a float scan; the cases need uint8");
+      if (scan->azimuths != kAzimuths || scan->bins != kBins)
+        throw ConfigError("input", file.string(),
+                          "has " + std::to_string(scan->azimuths) + " x " + std::to_string(scan->bins) +
+                              " cells; the cases need " + std::to_string(kAzimuths) + " x " +
+                              std::to_string(kBins) + " (Oxford Radar RobotCar)");
+      base.push_back(std::move(*scan));
+    }
+    if (base.empty()) throw ConfigError("input", dir, "holds no scan files");
+    recorded = true;
+  }
+  bool recorded = false;  ///< base holds recorded scans (input_dir)
 
   void ensure_u8() {
     if (!u8.empty()) return;
@@ -248,6 +277,7 @@ Suite::Suite(const BenchOptions& options) : state_(std::make_unique<State>()) {
   if (!(options.min_time_s >= 0.0) || !(options.warmup_s >= 0.0))
     throw ConfigError("min_time", std::to_string(options.min_time_s), "must be >= 0");
   s.pool_bytes = options.pool_bytes > 0 ? options.pool_bytes : default_pool_bytes();
+  if (!options.input_dir.empty()) s.load_recorded(options.input_dir);
 
   // Cases, in the order of all_cases().
   std::set<std::string> wanted;
@@ -352,6 +382,8 @@ Setup Suite::setup() const {
   setup.pool_scans_u8 = s.u8.size();
   setup.pool_scans_f32 = s.f32.size();
   setup.llc_bytes = last_level_cache_bytes();
+  if (s.recorded) setup.input_source = s.options.input_dir;
+  setup.base_scans = s.recorded ? s.base.size() : kBaseScans;
   if (!s.base.empty()) setup.input = scan_stats(s.base.front().view());
   return setup;
 }

@@ -32,6 +32,12 @@ struct BenchOptions {
   double warmup_s = 0.0;       ///< Google Benchmark warm-up before the first repetition (0: none;
                                ///< every detector already ran once on the pool, untimed)
   std::size_t pool_bytes = 0;  ///< per input type; 0: default_pool_bytes()
+  /// A folder of recorded uint8 scans of kAzimuths x kBins (any format
+  /// io::read_any_scan reads, e.g. an Oxford `radar/` folder) to build the
+  /// pools from instead of the simulated Navtech-like scans: the speed of a
+  /// path can depend on the data (how many cells a screen leaves undecided,
+  /// how they cluster). Empty: simulated.
+  std::string input_dir;
   std::ostream* progress = nullptr;  ///< a line per finished benchmark, if set
 };
 
@@ -44,6 +50,8 @@ struct Setup {
   std::size_t pool_bytes = 0;
   std::size_t pool_scans_u8 = 0, pool_scans_f32 = 0;  ///< 0 when no case used that input
   std::size_t llc_bytes = 0;
+  std::string input_source = "simulated";  ///< or the folder of recorded scans
+  std::size_t base_scans = 0;              ///< distinct scans the pools rotate
   ScanStats input;  ///< statistics of the first pool scan
 };
 

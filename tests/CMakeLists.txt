@@ -65,7 +65,8 @@ if(BFAR_BUILD_APPS)
   find_package(nlohmann_json 3.10 REQUIRED)
   # bfar::detector carries BFAR_HAVE_OPENCL, which picks the OpenCL CLI checks.
   bfar_test(cli_tests SOURCES apps/cli_test.cpp DEPS bfar::detector bfar::io nlohmann_json::nlohmann_json)
-  target_compile_definitions(cli_tests PRIVATE BFAR_EXE="$<TARGET_FILE:bfar>")
+  target_compile_definitions(cli_tests PRIVATE BFAR_EXE="$<TARGET_FILE:bfar>"
+                                              BFAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(cli_tests bfar)
   bfar_test(cli_odometry_tests SOURCES apps/cli_odometry_test.cpp
     DEPS bfar::sim nlohmann_json::nlohmann_json)
@@ -103,5 +104,7 @@ endforeach()
 
 # The benchmark's naive peer detects what the library detects.
 if(TARGET bfar_bench)
-  bfar_test(bench_tests SOURCES bench/naive_detector_test.cpp DEPS bfar::bench)
+  bfar_test(bench_tests SOURCES bench/naive_detector_test.cpp bench/recorded_input_test.cpp
+            DEPS bfar::bench)
+  target_compile_definitions(bench_tests PRIVATE BFAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

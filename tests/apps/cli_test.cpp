@@ -15,6 +15,7 @@
 #include <sstream>
 #include <string>
 
+#include "../real_data.hpp"
 #include "cli_runner.hpp"
 #include "bfar/io/npy.hpp"
 #include "bfar/io/oxford_png.hpp"
@@ -118,6 +119,26 @@ TEST(Cli, BenchRunsOneShortCaseAgainstItsPeers) {
   EXPECT_EQ(unknown.status, 1) << unknown.err;
   EXPECT_NE(unknown.err.find("no-such-case"), std::string::npos) << unknown.err;
   EXPECT_EQ(unknown.err_lines(), 1) << unknown.err;
+}
+
+// --input: the pools from recorded scans (the real clip's, when present),
+// named in the report; a folder without scans is refused in one line.
+TEST(Cli, BenchRunsOnRecordedScans) {
+  const fs::path empty = scratch("bench-input-empty");
+  fs::create_directories(empty);
+  const Result refused = bfar("bench --case ca-train10 --quiet --input " + empty.string());
+  EXPECT_EQ(refused.status, 1) << refused.err;
+  EXPECT_NE(refused.err.find("holds no scan files"), std::string::npos) << refused.err;
+  EXPECT_EQ(refused.err_lines(), 1) << refused.err;
+  const fs::path radar = bfar::test::real_clip(bfar::test::kOxfordClip) / "radar";
+  BFAR_SKIP_WITHOUT_CLIP(radar.parent_path());
+  const Result r = bfar("bench --backend scalar --case ca-train10 --repetitions 1 --min-time 0.001 "
+                        "--pool-mib 1 --json --quiet --input " + radar.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = r.json();
+  EXPECT_EQ(j["setup"]["input"], radar.string()) << j["setup"].dump();
+  EXPECT_EQ(j["setup"]["base_scans"], 6) << j["setup"].dump();
+  EXPECT_EQ(j["results"][0]["mismatches_vs_naive"], 0);
 }
 
 TEST(Cli, OdometryWithoutADatasetRunsTheBuiltInBenchmark) {
