@@ -186,8 +186,6 @@ std::size_t line_screen_u16(const std::uint8_t* x, const std::uint16_t* p, std::
   });
 }
 
-// 64 cells per step: one compare into a mask register finds the candidates
-// (a few percent of a Navtech row), and only its set bits are visited.
 // Gather fixed[x] for eight cells, scan them in the register (three shifted
 // adds: lane i gets the lanes i-1, i-2..i-3, i-4..i-7), add the running total.
 void prefix_u64(const std::uint8_t* x, std::size_t n, const std::uint64_t* fixed,
