@@ -444,10 +444,9 @@ std::size_t direct_test_f64(const double* v, std::size_t lo, std::size_t hi, int
 }  // namespace
 
 // k-strongest's histogram is AVX2's: on a Skylake-SP Xeon the same loop over
-// 64-lane compares ran kstrongest 22 % slower on the benchmark's scans (2.19
-// against 1.71 ms, medians of 5 interleaved rounds) and 29 % on the real
-// Oxford clip (`bfar bench --input`: 3.10 against 2.21), where nothing else
-// in that detector runs in 512-bit registers.
+// 64-lane compares, the only 512-bit code in that detector, took 1.40x AVX2's
+// time on the real Oxford clip (`bfar bench --input`: 3.10 against 2.21 ms a
+// scan) and 1.3x on the benchmark's scans (least times 2.11 against 1.65).
 const RowOps& avx512_row_ops() {
   static const RowOps ops{prefix_u16,   limit_test_u16, prefix_u64,      limit_test_u64,
                           rank_test_u8, rank_edge_u8,   direct_test_f64, line_screen_u16,
