@@ -612,6 +612,7 @@ std::size_t limit_test_u64(const std::uint8_t* x, const std::uint64_t* p, std::s
 const RowOps& avx2_row_ops() {
   static const RowOps ops{prefix_u16,   limit_test_u16,  prefix_u64,     limit_test_u64,
                           rank_test_u8, rank_edge_u8,    direct_test_f64, line_screen_u16,
+                          /*screen_prefix_u16=*/nullptr,
                           histogram_at_least_u8,           /*screen_raw=*/true};
   return ops;
 }

@@ -111,6 +111,10 @@ struct RowOps {
                                  const LineScreen& screen, std::uint8_t* mask,
                                  std::uint32_t* undecided, std::size_t* undecided_count);
 
+  /// The prefix sums (as prefix_u16) that line_screen_u16 reads, where an ISA
+  /// takes another's screen with it (AVX-512 takes AVX2's). Null: prefix_u16.
+  void (*screen_prefix_u16)(const std::uint8_t* x, std::size_t n, std::uint16_t* p);
+
   /// k-strongest's histogram: ++histogram[x[i]] for every i < n with x[i] >=
   /// low (256 entries). Null where an ISA does not provide it.
   void (*histogram_at_least_u8)(const std::uint8_t* x, std::size_t n, std::uint8_t low,

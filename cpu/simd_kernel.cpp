@@ -177,7 +177,10 @@ class SimdKernel final : public Kernel {
     // vectors left (nothing, unless the region is narrower than a vector).
     if (u8_path_ == U8Path::limit16 || u8_path_ == U8Path::lines) {
       p16_.resize(bins + 1);
-      ops_.prefix_u16(x, bins, p16_.data());
+      const auto prefix = u8_path_ == U8Path::lines && ops_.screen_prefix_u16 != nullptr
+                              ? ops_.screen_prefix_u16
+                              : ops_.prefix_u16;
+      prefix(x, bins, p16_.data());
     }
     edge_cells_u8(x, bins, g0, f0, mask);
     std::size_t done = f0;

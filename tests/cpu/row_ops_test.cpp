@@ -1,9 +1,9 @@
 // The line screen row op of each ISA on its own (row_ops.hpp, LineScreen),
 // against the exact integer test. The backends' masks are checked against
 // the oracle in backend_parity_test.cpp; this pins the screen's contract
-// directly, for every screen an ISA implements, including those its backend
-// does not choose (AVX-512 decides the raw domain by its limit table, so only
-// this test runs its exact raw-domain screen).
+// directly, for the screen each ISA's row ops carry (AVX-512 carries AVX2's,
+// which it runs for the amplitude and power domains; it decides the raw
+// domain by its limit table).
 //
 // Contract: a cell marked 1 is a detection, a cell left 0 and not listed is
 // not, and the listed (undecided) cells are ascending, each once.
