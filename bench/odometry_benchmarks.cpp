@@ -11,7 +11,9 @@
 // over all of them (the first scan has nothing to register against, as in a
 // real run), so items_per_second is scans per second. Counters, per scan:
 // the stage breakdown in ms (detect, points, motion, surface, registration),
-// the detection share of the total (%), detections and surface points.
+// the detection share of the total (%), detections and surface points, and
+// the registration's work: rounds, solver iterations (Ceres' count) and
+// correspondences of the final association.
 //
 // Cases (<preset>/<detector>): cfear3/kstrongest, cfear2/kstrongest,
 // cfear1/kstrongest (each preset's own k-strongest filter) and cfear3/
@@ -66,6 +68,7 @@ void run_odometry(benchmark::State& state, const bfar::odometry::OdometryConfig&
   const Input& in = input();
   bfar::odometry::StageTimings sum;
   double detections = 0.0, surface = 0.0, startup_ms = 0.0;
+  double rounds = 0.0, solver_iterations = 0.0, correspondences = 0.0;
   std::size_t scans = 0;
   bfar::odometry::Odometry odometry(config);
   for (auto _ : state) {
@@ -76,6 +79,9 @@ void run_odometry(benchmark::State& state, const bfar::odometry::OdometryConfig&
       if (i < kStartupScans) startup_ms += step.timings.total_ms;
       detections += static_cast<double>(step.points);
       surface += static_cast<double>(step.surface_points);
+      rounds += step.registration.rounds;
+      solver_iterations += step.registration.iterations;
+      correspondences += static_cast<double>(step.registration.correspondences);
       benchmark::DoNotOptimize(step.pose);
     }
     scans += in.scans.size();
@@ -97,6 +103,9 @@ void run_odometry(benchmark::State& state, const bfar::odometry::OdometryConfig&
       (n - runs * kStartupScans) / ((sum.total_ms - startup_ms) * 1e-3);
   state.counters["detections"] = detections / n;
   state.counters["surface_points"] = surface / n;
+  state.counters["rounds"] = rounds / n;
+  state.counters["solver_iterations"] = solver_iterations / n;
+  state.counters["correspondences"] = correspondences / n;
 }
 
 void register_case(const std::string& name, const bfar::odometry::OdometryConfig& config) {

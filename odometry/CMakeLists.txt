@@ -17,6 +17,7 @@ bfar_library(odometry SOURCES
   scan_faults.cpp
   se2.cpp
   spatial_hash.cpp
+  square_root_rows.cpp
   surface_points.cpp
   PUBLIC_HEADERS
   association.hpp

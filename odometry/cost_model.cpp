@@ -112,12 +112,7 @@ class FoldedCostModel final : public CostModel {
     for (std::size_t m = 0; m < terms_.size(); ++m) {
       double* r = f + m * kRows;
       double j[kRows * 3];
-      Kind::evaluate(terms_[m], x, rot, r, jacobian != nullptr ? j : nullptr);
-      const double s = squared<kRows>(r);
-      double rho[3];
-      weighted_rho(loss_kind_, loss_scale_, weights_[m], s, rho);
-      rest += rho[0] - rho[1] * s;
-      correct<kRows>(s, rho, r, jacobian != nullptr ? j : nullptr);
+      rest += corrected_row(m, x, rot, r, jacobian != nullptr ? j : nullptr);
       if (jacobian == nullptr) continue;
       for (int c = 0; c < 3; ++c) {
         for (int row = 0; row < kRows; ++row) jacobian[c * n + m * kRows + row] = j[row * 3 + c];
@@ -129,6 +124,47 @@ class FoldedCostModel final : public CostModel {
     if (jacobian != nullptr) {
       for (int c = 0; c < 3; ++c) jacobian[c * n + n - 1] = 0.0;
     }
+  }
+
+  // The rows of evaluate(), one correspondence at a time, summed into the
+  // upper triangle of J^T J, J^T f and |f|^2 in correspondence order; the
+  // last row (the rest) adds only to |f|^2: its Jacobian row is zero.
+  void normal_equations(const double* x, NormalEquations& out) const noexcept override {
+    const PoseRotation rot(x[2]);
+    double h00 = 0.0, h01 = 0.0, h02 = 0.0, h11 = 0.0, h12 = 0.0, h22 = 0.0;
+    double g0 = 0.0, g1 = 0.0, g2 = 0.0, f2 = 0.0, rest = 0.0;
+    for (std::size_t m = 0; m < terms_.size(); ++m) {
+      double r[kRows];
+      double j[kRows * 3];
+      rest += corrected_row(m, x, rot, r, j);
+      for (int row = 0; row < kRows; ++row) {
+        const double* jr = j + 3 * row;
+        h00 += jr[0] * jr[0];
+        h01 += jr[0] * jr[1];
+        h02 += jr[0] * jr[2];
+        h11 += jr[1] * jr[1];
+        h12 += jr[1] * jr[2];
+        h22 += jr[2] * jr[2];
+        g0 += jr[0] * r[row];
+        g1 += jr[1] * r[row];
+        g2 += jr[2] * r[row];
+        f2 += r[row] * r[row];
+      }
+    }
+    out.jtj << h00, h01, h02, h01, h11, h12, h02, h12, h22;
+    out.jtf << g0, g1, g2;
+    out.f2 = f2 + std::max(rest, 0.0);  // NaN stays NaN (std::max keeps its first)
+  }
+
+  double squared_norm(const double* x) const noexcept override {
+    const PoseRotation rot(x[2]);
+    double f2 = 0.0, rest = 0.0;
+    for (std::size_t m = 0; m < terms_.size(); ++m) {
+      double r[kRows];
+      rest += corrected_row(m, x, rot, r, nullptr);
+      for (int row = 0; row < kRows; ++row) f2 += r[row] * r[row];
+    }
+    return f2 + std::max(rest, 0.0);
   }
 
   Start start(const double* x) const noexcept override {
@@ -160,6 +196,19 @@ class FoldedCostModel final : public CostModel {
   }
 
  private:
+  // Correspondence m's rows r and Jacobian rows j (may be null) at x, as
+  // Ceres corrects them for the loss; returns its share of the last row's
+  // rest, w rho(s) - w rho'(s) s.
+  double corrected_row(std::size_t m, const double* x, const PoseRotation& rot, double* r,
+                       double* j) const noexcept {
+    Kind::evaluate(terms_[m], x, rot, r, j);
+    const double s = squared<kRows>(r);
+    double rho[3];
+    weighted_rho(loss_kind_, loss_scale_, weights_[m], s, rho);
+    correct<kRows>(s, rho, r, j);
+    return rho[0] - rho[1] * s;
+  }
+
   LossKind loss_kind_ = LossKind::none;
   double loss_scale_ = 1.0;
   std::vector<typename Kind::Term> terms_;

@@ -12,6 +12,10 @@
 //                            correspondence in the order added and one
 //                            more, and their column-major rows() x 3
 //                            Jacobian (see below);
+//   normal_equations(x, ne)  solve: what TinySolver reads of the rows and
+//                            their Jacobian, J^T J, J^T f and |f|^2, summed
+//                            term by term without storing J (see below);
+//   squared_norm(x)          solve: |f|^2 alone, for a trial step;
 //   start(x)                 solve: the cost at x and whether every plain
 //                            residual is finite (which failure a start
 //                            that is not finite was);
@@ -41,10 +45,23 @@
 // its program, evaluator and dense linear algebra (2.5x the evaluation
 // itself). TinySolver solves the 3 x 3 normal equations of one function.
 //
+// Why the normal equations: TinySolver's Levenberg-Marquardt reads the rows
+// only through J^T J, J^T f and |f|^2 (its Jacobi scaling through the
+// column norms of J, the square roots of diag(J^T J)); so the solver is
+// handed the 4 rows of square_root_rows.hpp that have the same three, and
+// solves the same steps from them. The rows-long f and J (2 x 3 numbers a
+// correspondence, written and then multiplied by Eigen's general matrix
+// product) were close to half of a solve's time (44 % of its profile). evaluate() stays the definition the
+// tests hold to Ceres' rows; normal_equations() sums the same corrected rows
+// (the same arithmetic per correspondence), only in another order than
+// J^T J would be: equal to rounding, not bit for bit.
+//
 // Contract: no exceptions but std::bad_alloc. Allocation: add() grows the
 // buffers to the largest round seen, then none. Threads: evaluate(),
 // start() and count_within() are const and touch nothing shared.
 #pragma once
+
+#include <Eigen/Core>
 
 #include <cstddef>
 #include <memory>
@@ -65,6 +82,13 @@ class CostModel {
     bool residuals_finite = true; ///< every plain residual r_m is finite
   };
 
+  /// J^T J, J^T f and |f|^2 of the rows at a pose (normal_equations()).
+  struct NormalEquations {
+    Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d jtf = Eigen::Vector3d::Zero();
+    double f2 = 0.0;
+  };
+
   CostModel() = default;
   CostModel(const CostModel&) = delete;
   CostModel& operator=(const CostModel&) = delete;
@@ -82,6 +106,10 @@ class CostModel {
   /// The rows f (rows()) on the pose x (size 3) and, when jacobian is not
   /// null, their Jacobian as Ceres corrects it, column-major (rows() x 3).
   virtual void evaluate(const double* x, double* f, double* jacobian) const noexcept = 0;
+  /// The rows' J^T J, J^T f and |f|^2 on the pose x, without the rows.
+  virtual void normal_equations(const double* x, NormalEquations& out) const noexcept = 0;
+  /// The rows' |f|^2 on the pose x (normal_equations()' f2, same bits).
+  virtual double squared_norm(const double* x) const noexcept = 0;
   virtual Start start(const double* x) const noexcept = 0;
   /// How many correspondences have |r_m(x)|^2 <= limit2 (no loss, no weight).
   virtual std::size_t count_within(const double* x, double limit2) const noexcept = 0;

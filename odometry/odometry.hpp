@@ -46,8 +46,7 @@
 //   process() throws InputError when the stamp is not after the previous
 //   scan's, plus what FeatureExtractor::extract throws (process(scan)); the
 //   state is unchanged after an exception.
-// - Allocation: buffers are reused from scan to scan; the registration's
-//   solver resizes its rows-long buffers when a round's size changes.
+// - Allocation: buffers are reused from scan to scan.
 // - Threads: an Odometry is not thread-safe (one per sequence).
 #pragma once
 

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "bfar/odometry/cost_model.hpp"
+#include "bfar/odometry/square_root_rows.hpp"
 
 namespace bfar::odometry {
 namespace {
@@ -42,10 +43,12 @@ std::string_view to_string(RegistrationStatus status) noexcept {
 // per cost kind and the solver, whose buffers follow the round's rows.
 struct Registration::Workspace {
   // The round's CostModel as the function TinySolver minimises (0.5 |f|^2;
-  // cost_model.hpp). Always true: TinySolver's Update() returns on false
-  // before it recomputes its cost, and would go on with the last one; a row
-  // that is not finite makes the cost NaN instead, and a step to such a
-  // pose is rejected.
+  // cost_model.hpp), handed over as the four rows of square_root_rows.hpp,
+  // which give its steps the normal equations of all the correspondences'
+  // rows. Always true: TinySolver's Update() returns on false before it
+  // recomputes its cost, and would go on with the last one; rows that are
+  // not finite make the cost NaN instead, and a step to such a pose is
+  // rejected.
   //
   // Ceres stops when a step changes the cost by less than
   // function_tolerance times the cost at the current pose; TinySolver's
@@ -61,22 +64,26 @@ struct Registration::Workspace {
   };
   struct RobustRows {
     using Scalar = double;
-    enum { NUM_RESIDUALS = Eigen::Dynamic, NUM_PARAMETERS = 3 };
+    enum { NUM_RESIDUALS = kSquareRootRows, NUM_PARAMETERS = 3 };
     const CostModel* model = nullptr;
     double relative_tolerance = 0.0;
     double* absolute_tolerance = nullptr;  ///< the solver's options.function_tolerance
     Accepted* accepted = nullptr;          ///< the last pose evaluated with its Jacobian
     bool operator()(const double* at, double* f, double* jacobian) const {
-      model->evaluate(at, f, jacobian);
-      if (jacobian != nullptr) {
-        const double norm2 = Eigen::Map<const Eigen::VectorXd>(f, model->rows()).squaredNorm();
-        *absolute_tolerance = relative_tolerance * norm2;
-        accepted->pose = Eigen::Vector3d(at[0], at[1], at[2]);
-        accepted->cost = 0.5 * norm2;
+      if (jacobian == nullptr) {
+        // A trial step: only its cost is read.
+        f[0] = std::sqrt(model->squared_norm(at));
+        f[1] = f[2] = f[3] = 0.0;
+        return true;
       }
+      CostModel::NormalEquations ne;
+      model->normal_equations(at, ne);
+      square_root_rows(ne, f, jacobian);
+      *absolute_tolerance = relative_tolerance * ne.f2;
+      accepted->pose = Eigen::Vector3d(at[0], at[1], at[2]);
+      accepted->cost = 0.5 * ne.f2;
       return true;
     }
-    int NumResiduals() const { return model->rows(); }
   };
   using Solver = ceres::TinySolver<RobustRows>;
 

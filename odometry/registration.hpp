@@ -15,8 +15,9 @@
 //     cost (its CostModel, cost_model.hpp: the rows and Jacobian Ceres
 //     assembles for one LossFunction per correspondence, plus one row that
 //     completes its cost).
-//  3. solve: a few Levenberg-Marquardt iterations (ceres::TinySolver: the
-//     3 x 3 normal equations, one thread: deterministic; stopping as Ceres
+//  3. solve: a few Levenberg-Marquardt iterations (ceres::TinySolver on
+//     the 3 x 3 normal equations of those rows, handed over as their four
+//     square-root rows, square_root_rows.hpp; one thread: deterministic; stopping as Ceres
 //     does, at the pose a step was tried from when it changes the cost by
 //     less than solver_function_tolerance times the cost there). Stop when
 //     a fine round (one with D unscaled) moved T by less than
@@ -38,9 +39,9 @@
 //
 // Contract: no exceptions for any input (failures are statuses). Allocation:
 // the association, the CostModel's buffers and the solver live as long as
-// the Registration and stop growing once warm; what remains is the solver
-// resizing its three rows-long buffers when a round has another number of
-// rows than the one before (tests/odometry/registration_alloc_test.cpp).
+// the Registration and stop growing once warm; the solver's buffers are of
+// fixed size (four rows), so a warm round allocates nothing
+// (tests/odometry/registration_alloc_test.cpp).
 // Threads: a Registration is not thread-safe.
 #pragma once
 

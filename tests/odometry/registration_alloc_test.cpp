@@ -4,12 +4,14 @@
 //    NearestGrid, and the build of the one residual block (CostModel):
 //    nothing, for any pose and any number of correspondences up to the
 //    largest seen;
-//  - a whole align(): nothing, for any number of correspondences, once a
-//    round of that size has run (the solver resizes its rows-long buffers
-//    only when a round has another size than the one before). With
-//    ceres::Solve it allocated 98 times a round (its program, evaluator and
-//    linear solver); with one residual block per correspondence, about one
-//    block per correspondence.
+//  - a whole align(): nothing, for any number of correspondences up to the
+//    largest seen, whatever the size of the round before (the solver works
+//    on four square-root rows, square_root_rows.hpp; when it took the
+//    correspondences' own rows, it resized its rows-long buffers whenever a
+//    round had another size than the one before). With ceres::Solve it
+//    allocated 98 times a round (its program, evaluator and linear solver);
+//    with one residual block per correspondence, about one block per
+//    correspondence.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -62,17 +64,19 @@ TEST(RegistrationAllocation, AssociationAndBuildAllocateNothingOnceWarm) {
   EXPECT_EQ(model->size(), matches.size());
 }
 
-// Allocations of one warm align() of `source` (settings fixed so that both
-// sizes run one round of all max_iterations iterations).
+// Allocations of one align() of `source` (settings fixed so that both
+// sizes run one round of all max_iterations iterations), after one of the
+// same size when `warm_same_size`.
 long long align_allocations(Registration& registration, std::span<const SurfacePoint> source,
-                            const KeyframeWindow& window, int& iterations) {
+                            const KeyframeWindow& window, int& iterations,
+                            bool warm_same_size = true) {
   RegistrationSettings settings;
   settings.max_rounds = 1;
   settings.coarse_association_factor = 1.0;
   settings.max_iterations = 3;
   settings.solver_function_tolerance = 1e-15;  // no tolerance stop: all 3 iterations
   const io::Pose2 guess{-0.4, 0.3, 1.0 * kRadPerDeg};
-  registration.align(source, window, guess, settings);  // warm
+  if (warm_same_size) registration.align(source, window, guess, settings);
   const long long before = allocations();
   const RegistrationResult r = registration.align(source, window, guess, settings);
   iterations = r.iterations;
@@ -96,6 +100,20 @@ TEST(RegistrationAllocation, AlignAllocatesTheSameForAnyNumberOfCorrespondences)
   EXPECT_EQ(all, 0);
   EXPECT_EQ(quarter, 0);
   RecordProperty("allocations_per_align", static_cast<int>(all));
+}
+
+TEST(RegistrationAllocation, AlignAllocatesNothingWhenTheRoundSizeChanges) {
+  test::RegistrationScene scene;
+  ASSERT_NO_FATAL_FAILURE(test::make_registration_scene(kTruth, scene));
+  const std::span<const SurfacePoint> all(scene.source);
+  Registration registration;
+  int iterations = 0;
+  align_allocations(registration, all, scene.window, iterations);  // the largest, warm
+  long long total = 0;
+  for (const std::size_t n : {all.size() / 4, all.size(), all.size() / 2, all.size() / 3}) {
+    total += align_allocations(registration, all.first(n), scene.window, iterations, false);
+  }
+  EXPECT_EQ(total, 0);
 }
 
 }  // namespace

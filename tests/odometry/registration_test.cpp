@@ -3,7 +3,9 @@
 // WeightedLoss each: the rows of the one function over all correspondences
 // (cost_model.hpp) are the rows and Jacobian Ceres assembles for it, bit for
 // bit, plus one row that completes its cost, so that cost and gradient
-// match; TinySolver on them reaches the minimum ceres::Solve finds, and one
+// match; the normal equations summed without the rows are theirs; TinySolver
+// on the rows, and on the four square-root rows registration hands it,
+// reaches the minimum ceres::Solve finds, and one
 // round stops where ceres::Solve stops; and the statuses a failed solve
 // reports (not_converged, solver_failed, non_finite), each with the guess as
 // the pose.
@@ -26,6 +28,7 @@
 #include "bfar/odometry/costs.hpp"
 #include "bfar/odometry/registration.hpp"
 #include "bfar/odometry/robust_loss.hpp"
+#include "bfar/odometry/square_root_rows.hpp"
 #include "registration_scene.hpp"
 #include "../test_units.hpp"
 
@@ -91,6 +94,20 @@ struct Rows {
     return true;
   }
   int NumResiduals() const { return model->rows(); }
+};
+
+// The same model as the four rows registration hands TinySolver
+// (square_root_rows.hpp).
+struct SquareRoots {
+  using Scalar = double;
+  enum { NUM_RESIDUALS = kSquareRootRows, NUM_PARAMETERS = 3 };
+  const CostModel* model = nullptr;
+  bool operator()(const double* x, double* f, double* j) const {
+    CostModel::NormalEquations ne;
+    model->normal_equations(x, ne);
+    square_root_rows(ne, f, j);
+    return true;
+  }
 };
 
 bool near(double a, double b, double relative) {
@@ -171,6 +188,34 @@ TEST(Registration, RowsAreCeresRowsPlusOneForTheCostAndGiveItsGradient) {
   });
 }
 
+// What registration's solver reads of the rows (cost_model.hpp,
+// normal_equations()): J^T J, J^T f and |f|^2 of evaluate()'s rows and
+// Jacobian, summed in another order (near, not equal), and the same |f|^2
+// from squared_norm().
+TEST(Registration, NormalEquationsAreThoseOfTheRows) {
+  for_every_problem([](const std::string& what, CostKind, const CostModel& model,
+                       ceres::Problem&, const double* x, std::span<const Correspondence>,
+                       const test::RegistrationScene&) {
+    const int n = model.rows();
+    Eigen::VectorXd f(n);
+    Eigen::Matrix<double, Eigen::Dynamic, 3> jacobian(n, 3);
+    model.evaluate(x, f.data(), jacobian.data());
+    CostModel::NormalEquations ne;
+    model.normal_equations(x, ne);
+    const Eigen::Matrix3d jtj = jacobian.transpose() * jacobian;
+    const Eigen::Vector3d jtf = jacobian.transpose() * f;
+    for (int r = 0; r < 3; ++r) {
+      EXPECT_TRUE(near(ne.jtf[r], jtf[r], 1e-12)) << what << " J^T f " << r;
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_TRUE(near(ne.jtj(r, c), jtj(r, c), 1e-12)) << what << " J^T J " << r << c;
+      }
+    }
+    EXPECT_TRUE(near(ne.f2, f.squaredNorm(), 1e-12)) << what;
+    EXPECT_EQ(model.squared_norm(x), ne.f2) << what;
+    EXPECT_GT(ne.jtf.norm(), 0.0) << what;  // off the minimum: a gradient to compare
+  });
+}
+
 TEST(Registration, TinySolverOnTheRowsReachesTheMinimumCeresSolveFinds) {
   for_every_problem([](const std::string& what, CostKind kind, const CostModel& model,
                        ceres::Problem& reference, double* x_ref,
@@ -202,6 +247,19 @@ TEST(Registration, TinySolverOnTheRowsReachesTheMinimumCeresSolveFinds) {
     EXPECT_TRUE(near(tiny_summary.final_cost, summary.final_cost, 1e-9)) << what;
     // The solved pose moved: the comparison is not of two untouched guesses.
     EXPECT_GT(std::hypot(x[0] - start[0], x[1] - start[1]), 1e-3) << what;
+    // The four square-root rows take TinySolver to the same minimum.
+    ceres::TinySolver<SquareRoots> roots;
+    roots.options.max_num_iterations = tiny.options.max_num_iterations;
+    roots.options.function_tolerance = tiny.options.function_tolerance;
+    roots.options.gradient_tolerance = tiny.options.gradient_tolerance;
+    roots.options.parameter_tolerance = tiny.options.parameter_tolerance;
+    Eigen::Vector3d y(start[0], start[1], start[2]);
+    const auto& roots_summary = roots.Solve(SquareRoots{&model}, &y);
+    EXPECT_NE(roots_summary.status, decltype(roots)::HIT_MAX_ITERATIONS) << what;
+    EXPECT_NEAR(y[0], x_ref[0], 1e-7) << what;
+    EXPECT_NEAR(y[1], x_ref[1], 1e-7) << what;
+    EXPECT_NEAR(y[2], x_ref[2], 1e-8) << what;
+    EXPECT_TRUE(near(roots_summary.final_cost, summary.final_cost, 1e-9)) << what;
 
     // Inliers as registration counts them: |r|^2 <= scale^2 at the solution.
     std::size_t within = 0;
