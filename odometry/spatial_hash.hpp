@@ -4,13 +4,14 @@
 // Cells are numbered in the order their first point appears, and each cell
 // lists its points in input order, so iteration order depends only on the
 // input (deterministic). The cell table is an open-addressing hash of the
-// integer cell coordinates (floor(x / side), floor(y / side)); memory is
-// O(points), independent of the extent of the cloud.
+// integer cell coordinates (floor(x / side), floor(y / side)), sized by the
+// cells (spatial_hash.cpp); memory is O(points), independent of the extent
+// of the cloud.
 //
 // Contract: coordinates must be finite; cell coordinates are clamped to
 // +-2^30 (far beyond any radar range at the 0.05 m minimum side). No
 // errors. Allocation: build() reuses its buffers; none once they have seen
-// as many points. Queries never allocate. Threads: const queries may run
+// as many points and cells. Queries never allocate. Threads: const queries may run
 // concurrently; build() needs exclusive access.
 #pragma once
 
@@ -49,11 +50,17 @@ class SpatialHash {
   std::size_t size() const noexcept { return indices_.size(); }
 
   CellCoord coord(double x, double y) const noexcept {
-    return {clamp_cell(std::floor(x * inv_cell_)), clamp_cell(std::floor(y * inv_cell_))};
+    return {cell_index(x * inv_cell_), cell_index(y * inv_cell_)};
   }
 
   /// Indices of the points in cell (ix, iy); empty when it has none.
   std::span<const std::uint32_t> points_in(std::int32_t ix, std::int32_t iy) const noexcept;
+  /// The number k of cell (ix, iy), or -1 when it has no points.
+  std::int32_t cell_number(std::int32_t ix, std::int32_t iy) const noexcept;
+  /// All point indices, grouped by cell in cell order: cell k's are
+  /// [cell_begin(k), cell_begin(k + 1)), the order of cell_points(k).
+  std::span<const std::uint32_t> indices() const noexcept { return indices_; }
+  std::size_t cell_begin(std::size_t k) const noexcept { return start_[k]; }
   /// Indices of the points of cell number k (0 <= k < cells()).
   std::span<const std::uint32_t> cell_points(std::size_t k) const noexcept {
     return {indices_.data() + start_[k], indices_.data() + start_[k + 1]};
@@ -61,15 +68,23 @@ class SpatialHash {
   CellCoord cell_coord(std::size_t k) const noexcept { return cell_coords_[k]; }
 
  private:
-  static std::int32_t clamp_cell(double v) noexcept {
+  // floor(v) clamped to +-2^30, the same as clamping first (the bounds are
+  // integers); then floor is the truncation, less one where that rounded
+  // up (v < 0 with a fraction). std::floor is a libm call on baseline
+  // x86-64 (roundsd needs SSE4.1), and was half of build().
+  static std::int32_t cell_index(double v) noexcept {
     constexpr double kLimit = 1073741824.0;  // 2^30
-    return static_cast<std::int32_t>(v < -kLimit ? -kLimit : (v > kLimit ? kLimit : v));
+    const double clamped = v < -kLimit ? -kLimit : (v > kLimit ? kLimit : v);
+    const auto truncated = static_cast<std::int32_t>(clamped);
+    return truncated - static_cast<std::int32_t>(static_cast<double>(truncated) > clamped);
   }
   static std::uint64_t key_of(CellCoord c) noexcept {
     return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.ix)) << 32) |
            static_cast<std::uint32_t>(c.iy);
   }
+  static constexpr std::size_t kMinSlots = 64;
   std::size_t slot_of(std::uint64_t key) const noexcept;
+  void grow();
   void index_coords();
 
   double cell_m_ = 1.0;

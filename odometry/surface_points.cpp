@@ -80,30 +80,45 @@ void SurfaceExtractor::extract(std::span<const RadarPoint> points, const Surface
     x = points[i].x;
     y = points[i].y;
   });
+  // The points in the grid's cell order, with their weights: each cell's
+  // run is contiguous and in input order, the order the sums below always
+  // took (through the indices, a random read per point and visit).
+  const std::span<const std::uint32_t> order = grid_.indices();
+  packed_.resize(order.size());
+  const bool weighted = settings.intensity_weighting;
+  for (std::size_t u = 0; u < order.size(); ++u) {
+    const RadarPoint& p = points[order[u]];
+    packed_[u] = {p.x, p.y, weighted ? static_cast<double>(p.intensity) : 1.0};
+  }
   const double r2 = settings.grid_resolution_m * settings.grid_resolution_m;
   // A disc of radius r = f * side reaches ceil(f) cells away.
   const auto reach = static_cast<std::int32_t>(std::ceil(settings.resample_factor - 1e-9));
   const Eigen::Vector2d sensor = Eigen::Vector2d::Zero();
   for (std::size_t k = 0; k < grid_.cells(); ++k) {
-    const auto members = grid_.cell_points(k);
+    const std::size_t first = grid_.cell_begin(k), last = grid_.cell_begin(k + 1);
     double cx = 0.0, cy = 0.0;
-    for (const std::uint32_t i : members) {
-      cx += points[i].x;
-      cy += points[i].y;
+    for (std::size_t u = first; u < last; ++u) {
+      cx += packed_[u].x;
+      cy += packed_[u].y;
     }
-    cx /= static_cast<double>(members.size());
-    cy /= static_cast<double>(members.size());
+    cx /= static_cast<double>(last - first);
+    cy /= static_cast<double>(last - first);
     // Weighted sums about the centroid (shifted for numerical stability).
+    // (A weight of 0 for the points outside the disc, instead of the branch,
+    // was no faster: every point then lengthens the sums' dependency chains.)
     double w_sum = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0, syy = 0.0;
     int count = 0;
     const CellCoord centre = grid_.coord(cx, cy);
     for (std::int32_t dy = -reach; dy <= reach; ++dy) {
       for (std::int32_t dx = -reach; dx <= reach; ++dx) {
-        for (const std::uint32_t i : grid_.points_in(centre.ix + dx, centre.iy + dy)) {
-          const double ex = points[i].x - cx, ey = points[i].y - cy;
+        const std::int32_t cell = grid_.cell_number(centre.ix + dx, centre.iy + dy);
+        if (cell < 0) continue;
+        const auto c = static_cast<std::size_t>(cell);
+        for (std::size_t u = grid_.cell_begin(c), end = grid_.cell_begin(c + 1); u < end; ++u) {
+          const Weighted& p = packed_[u];
+          const double ex = p.x - cx, ey = p.y - cy;
           if (ex * ex + ey * ey > r2) continue;
-          const double w =
-              settings.intensity_weighting ? static_cast<double>(points[i].intensity) : 1.0;
+          const double w = p.w;
           ++count;
           w_sum += w;
           sx += w * ex;

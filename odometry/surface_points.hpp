@@ -66,7 +66,11 @@ class SurfaceExtractor {
                std::vector<SurfacePoint>& out);
 
  private:
+  struct Weighted {
+    double x, y, w;
+  };
   SpatialHash grid_;
+  std::vector<Weighted> packed_;  // the points in grid_'s cell order
 };
 
 }  // namespace bfar::odometry
