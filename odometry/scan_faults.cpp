@@ -51,8 +51,11 @@ struct Hash64 {
   }
 };
 
-// The most cells an 8-bit counter can count.
-constexpr std::size_t kCountBlock = 255;
+// Cells counted per block with 8-bit counters: at most 255, and a multiple
+// of 16 so that a 3768-bin row splits into whole 16-byte vectors with no
+// scalar tail per block (with 255, each block ended in 15 scalar cells, and
+// this function took 1.15-1.25x its time).
+constexpr std::size_t kCountBlock = 240;
 
 template <class Step>
 bool out_of_order(std::size_t n, bool either_way, Step step) noexcept {
