@@ -72,16 +72,28 @@ double squared(const double* r) noexcept {
 // loss that reaches it makes the rows NaN rather than be approximated.
 // j may be null.
 template <int kRows>
+void scale_rows(double rho1, double* r, double* j) noexcept {
+  const double sqrt_rho1 = std::sqrt(rho1);
+  if (j != nullptr) {
+    for (int k = 0; k < kRows * 3; ++k) j[k] *= sqrt_rho1;
+  }
+  for (int k = 0; k < kRows; ++k) r[k] *= sqrt_rho1;
+}
+
+template <int kRows>
 void correct(double s, const double rho[3], double* r, double* j) noexcept {
   if (s != 0.0 && rho[2] > 0.0) {
     r[0] = std::numeric_limits<double>::quiet_NaN();
     return;
   }
-  const double sqrt_rho1 = std::sqrt(rho[1]);
-  if (j != nullptr) {
-    for (int k = 0; k < kRows * 3; ++k) j[k] *= sqrt_rho1;
-  }
-  for (int k = 0; k < kRows; ++k) r[k] *= sqrt_rho1;
+  scale_rows<kRows>(rho[1], r, j);
+}
+
+// The losses whose rho'' <= 0 is known (for w >= 0), so that their rows can
+// be corrected without it (FoldedCostModel::concave_row()); a kind added
+// to LossKind is not one until it is listed here.
+constexpr bool concave(LossKind kind) noexcept {
+  return kind == LossKind::none || kind == LossKind::huber || kind == LossKind::cauchy;
 }
 
 template <class Kind>
@@ -128,43 +140,25 @@ class FoldedCostModel final : public CostModel {
 
   // The rows of evaluate(), one correspondence at a time, summed into the
   // upper triangle of J^T J, J^T f and |f|^2 in correspondence order; the
-  // last row (the rest) adds only to |f|^2: its Jacobian row is zero.
+  // last row (the rest) adds only to |f|^2: its Jacobian row is zero. The
+  // loss is a template argument, so the per-row switch and Huber's
+  // curvature division are gone (same rows: concave_row()).
   void normal_equations(const double* x, NormalEquations& out) const noexcept override {
-    const PoseRotation rot(x[2]);
-    double h00 = 0.0, h01 = 0.0, h02 = 0.0, h11 = 0.0, h12 = 0.0, h22 = 0.0;
-    double g0 = 0.0, g1 = 0.0, g2 = 0.0, f2 = 0.0, rest = 0.0;
-    for (std::size_t m = 0; m < terms_.size(); ++m) {
-      double r[kRows];
-      double j[kRows * 3];
-      rest += corrected_row(m, x, rot, r, j);
-      for (int row = 0; row < kRows; ++row) {
-        const double* jr = j + 3 * row;
-        h00 += jr[0] * jr[0];
-        h01 += jr[0] * jr[1];
-        h02 += jr[0] * jr[2];
-        h11 += jr[1] * jr[1];
-        h12 += jr[1] * jr[2];
-        h22 += jr[2] * jr[2];
-        g0 += jr[0] * r[row];
-        g1 += jr[1] * r[row];
-        g2 += jr[2] * r[row];
-        f2 += r[row] * r[row];
-      }
+    switch (loss_kind_) {
+      case LossKind::huber: return sum_normal_equations<LossKind::huber>(x, out);
+      case LossKind::cauchy: return sum_normal_equations<LossKind::cauchy>(x, out);
+      case LossKind::none:
+      default: return sum_normal_equations<LossKind::none>(x, out);
     }
-    out.jtj << h00, h01, h02, h01, h11, h12, h02, h12, h22;
-    out.jtf << g0, g1, g2;
-    out.f2 = f2 + std::max(rest, 0.0);  // NaN stays NaN (std::max keeps its first)
   }
 
   double squared_norm(const double* x) const noexcept override {
-    const PoseRotation rot(x[2]);
-    double f2 = 0.0, rest = 0.0;
-    for (std::size_t m = 0; m < terms_.size(); ++m) {
-      double r[kRows];
-      rest += corrected_row(m, x, rot, r, nullptr);
-      for (int row = 0; row < kRows; ++row) f2 += r[row] * r[row];
+    switch (loss_kind_) {
+      case LossKind::huber: return sum_squared_norm<LossKind::huber>(x);
+      case LossKind::cauchy: return sum_squared_norm<LossKind::cauchy>(x);
+      case LossKind::none:
+      default: return sum_squared_norm<LossKind::none>(x);
     }
-    return f2 + std::max(rest, 0.0);
   }
 
   Start start(const double* x) const noexcept override {
@@ -196,6 +190,60 @@ class FoldedCostModel final : public CostModel {
   }
 
  private:
+  template <LossKind kLoss>
+  void sum_normal_equations(const double* x, NormalEquations& out) const noexcept {
+    const PoseRotation rot(x[2]);
+    double h00 = 0.0, h01 = 0.0, h02 = 0.0, h11 = 0.0, h12 = 0.0, h22 = 0.0;
+    double g0 = 0.0, g1 = 0.0, g2 = 0.0, f2 = 0.0, rest = 0.0;
+    for (std::size_t m = 0; m < terms_.size(); ++m) {
+      double r[kRows];
+      double j[kRows * 3];
+      rest += concave_row<kLoss>(m, x, rot, r, j);
+      for (int row = 0; row < kRows; ++row) {
+        const double* jr = j + 3 * row;
+        h00 += jr[0] * jr[0];
+        h01 += jr[0] * jr[1];
+        h02 += jr[0] * jr[2];
+        h11 += jr[1] * jr[1];
+        h12 += jr[1] * jr[2];
+        h22 += jr[2] * jr[2];
+        g0 += jr[0] * r[row];
+        g1 += jr[1] * r[row];
+        g2 += jr[2] * r[row];
+        f2 += r[row] * r[row];
+      }
+    }
+    out.jtj << h00, h01, h02, h01, h11, h12, h02, h12, h22;
+    out.jtf << g0, g1, g2;
+    out.f2 = f2 + std::max(rest, 0.0);  // NaN stays NaN (std::max keeps its first)
+  }
+
+  template <LossKind kLoss>
+  double sum_squared_norm(const double* x) const noexcept {
+    const PoseRotation rot(x[2]);
+    double f2 = 0.0, rest = 0.0;
+    for (std::size_t m = 0; m < terms_.size(); ++m) {
+      double r[kRows];
+      rest += concave_row<kLoss>(m, x, rot, r, nullptr);
+      for (int row = 0; row < kRows; ++row) f2 += r[row] * r[row];
+    }
+    return f2 + std::max(rest, 0.0);
+  }
+
+  // corrected_row() for a loss known to be concave: the same rho, rho' and
+  // scaling, without rho'' (never > 0 for it).
+  template <LossKind kLoss>
+  double concave_row(std::size_t m, const double* x, const PoseRotation& rot, double* r,
+                     double* j) const noexcept {
+    static_assert(concave(kLoss));
+    Kind::evaluate(terms_[m], x, rot, r, j);
+    const double s = squared<kRows>(r);
+    double rho[3];
+    weighted_rho_of<kLoss, false>(loss_scale_, weights_[m], s, rho);
+    scale_rows<kRows>(rho[1], r, j);
+    return rho[0] - rho[1] * s;
+  }
+
   // Correspondence m's rows r and Jacobian rows j (may be null) at x, as
   // Ceres corrects them for the loss; returns its share of the last row's
   // rest, w rho(s) - w rho'(s) s.

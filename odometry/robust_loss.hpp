@@ -26,47 +26,53 @@
 
 namespace bfar::odometry {
 
-/// (w rho(s), w rho'(s), w rho''(s)) of `kind` with scale a = `scale`: the
-/// one definition WeightedLoss and the registration's function over all
-/// correspondences (cost_model.hpp) both evaluate. Inline: it runs once per
-/// correspondence and evaluation.
-inline void weighted_rho(LossKind kind, double scale, double weight, double s,
-                         double rho[3]) noexcept {
-  switch (kind) {
-    case LossKind::none:
-    default:
+/// (w rho(s), w rho'(s), w rho''(s)) of the loss kKind with scale a =
+/// `scale`: the one definition WeightedLoss and the registration's function
+/// over all correspondences (cost_model.hpp) both evaluate. Without
+/// kCurvature, rho[2] is left alone (the registration, whose losses are all
+/// concave, needs only rho and rho': the curvature costs Huber a division).
+/// Inline: it runs once per correspondence and evaluation.
+template <LossKind kKind, bool kCurvature = true>
+inline void weighted_rho_of(double scale, double weight, double s, double rho[3]) noexcept {
+  if constexpr (kKind == LossKind::huber) {
+    const double b = scale * scale;
+    if (s > b) {
+      const double r = std::sqrt(s);
+      rho[0] = 2.0 * scale * r - b;
+      rho[1] = scale / r;
+      if constexpr (kCurvature) rho[2] = -rho[1] / (2.0 * s);
+    } else {
       rho[0] = s;
       rho[1] = 1.0;
-      rho[2] = 0.0;
-      break;
-    case LossKind::huber: {
-      const double b = scale * scale;
-      if (s > b) {
-        const double r = std::sqrt(s);
-        rho[0] = 2.0 * scale * r - b;
-        rho[1] = scale / r;
-        rho[2] = -rho[1] / (2.0 * s);
-      } else {
-        rho[0] = s;
-        rho[1] = 1.0;
-        rho[2] = 0.0;
-      }
-      break;
+      if constexpr (kCurvature) rho[2] = 0.0;
     }
-    case LossKind::cauchy: {
-      const double b = scale * scale;
-      const double c = 1.0 / b;
-      const double sum = 1.0 + s * c;
-      const double inv = 1.0 / sum;
-      rho[0] = b * std::log(sum);
-      rho[1] = inv;
-      rho[2] = -c * inv * inv;
-      break;
-    }
+  } else if constexpr (kKind == LossKind::cauchy) {
+    const double b = scale * scale;
+    const double c = 1.0 / b;
+    const double sum = 1.0 + s * c;
+    const double inv = 1.0 / sum;
+    rho[0] = b * std::log(sum);
+    rho[1] = inv;
+    if constexpr (kCurvature) rho[2] = -c * inv * inv;
+  } else {
+    rho[0] = s;
+    rho[1] = 1.0;
+    if constexpr (kCurvature) rho[2] = 0.0;
   }
   rho[0] *= weight;
   rho[1] *= weight;
-  rho[2] *= weight;
+  if constexpr (kCurvature) rho[2] *= weight;
+}
+
+/// weighted_rho_of() for the kind known at run time.
+inline void weighted_rho(LossKind kind, double scale, double weight, double s,
+                         double rho[3]) noexcept {
+  switch (kind) {
+    case LossKind::huber: weighted_rho_of<LossKind::huber>(scale, weight, s, rho); return;
+    case LossKind::cauchy: weighted_rho_of<LossKind::cauchy>(scale, weight, s, rho); return;
+    case LossKind::none:
+    default: weighted_rho_of<LossKind::none>(scale, weight, s, rho); return;
+  }
 }
 
 class WeightedLoss final : public ceres::LossFunction {
