@@ -50,7 +50,7 @@ class SpatialHash {
   std::size_t size() const noexcept { return indices_.size(); }
 
   CellCoord coord(double x, double y) const noexcept {
-    return {cell_index(x * inv_cell_), cell_index(y * inv_cell_)};
+    return {clamp_cell(std::floor(x * inv_cell_)), clamp_cell(std::floor(y * inv_cell_))};
   }
 
   /// Indices of the points in cell (ix, iy); empty when it has none.
@@ -68,15 +68,9 @@ class SpatialHash {
   CellCoord cell_coord(std::size_t k) const noexcept { return cell_coords_[k]; }
 
  private:
-  // floor(v) clamped to +-2^30, the same as clamping first (the bounds are
-  // integers); then floor is the truncation, less one where that rounded
-  // up (v < 0 with a fraction). std::floor is a libm call on baseline
-  // x86-64 (roundsd needs SSE4.1), and was half of build().
-  static std::int32_t cell_index(double v) noexcept {
+  static std::int32_t clamp_cell(double v) noexcept {
     constexpr double kLimit = 1073741824.0;  // 2^30
-    const double clamped = v < -kLimit ? -kLimit : (v > kLimit ? kLimit : v);
-    const auto truncated = static_cast<std::int32_t>(clamped);
-    return truncated - static_cast<std::int32_t>(static_cast<double>(truncated) > clamped);
+    return static_cast<std::int32_t>(v < -kLimit ? -kLimit : (v > kLimit ? kLimit : v));
   }
   static std::uint64_t key_of(CellCoord c) noexcept {
     return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.ix)) << 32) |

@@ -51,8 +51,8 @@ TEST(SpatialHash, GroupsEveryPointIntoItsCellInInputOrder) {
 }
 
 // The ways a cloud reaches the table: runs of points in one cell (a scan's
-// rays, which the last-cell shortcut skips), negative and fractional
-// coordinates (the floor without libm), and more cells than the table has
+// rays, which the last-cell shortcut skips), negative coordinates and one on
+// a cell edge, and more cells than the table has
 // slots (it grows mid-build, then is reused smaller), each against the
 // brute-force cell of every point, with cell_number(), indices() and
 // cell_begin() agreeing with cell_points().
