@@ -51,6 +51,11 @@ void square_root_rows(const CostModel::NormalEquations& ne, double* f, double* j
   Eigen::Matrix3d r;
   Eigen::Vector3d b;
   if (!cholesky_rows(ne.jtj, ne.jtf, r, b)) eigen_rows(ne.jtj, ne.jtf, r, b);
+  // |b|^2 = g^T H^-1 g <= |f|^2 exactly; what rounding leaves above it is
+  // taken off b, so that |f'|^2 is the cost in every case (J'^T f' then
+  // differs from g by as little).
+  const double b2 = b.squaredNorm();
+  if (b2 > ne.f2) b *= std::sqrt(ne.f2 / b2);
   rows.head<3>() = b;
   rows[3] = std::sqrt(std::max(ne.f2 - b.squaredNorm(), 0.0));
   if (jacobian == nullptr) return;

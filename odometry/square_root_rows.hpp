@@ -19,7 +19,12 @@
 // few independent constraints, e.g. every point-to-line normal parallel) has
 // no Cholesky factor; then R = D^(1/2) V^T from H = V D V^T, and R^-T g is
 // taken on the eigenvalues above the rounding of the largest (g lies in H's
-// range). Rows that are not finite (H, g or c) give rows of NaN, so that the
+// range). A nearly singular H keeps its Cholesky factor: its pivot along
+// the ill-determined direction is of the size of H's rounding, but so is
+// g's part along it, so R^-T g there stays of the rounding of |f|. Where
+// rounding puts |R^-T g|^2 above c, the excess is taken off R^-T g, so that
+// |f'|^2 = c always (J'^T f' then differs from g by as little).
+// Rows that are not finite (H, g or c) give rows of NaN, so that the
 // solver rejects the pose, as it would on the full rows.
 //
 // Contract: f has 4 entries, jacobian (when not null) 12, column-major 4 x 3.

@@ -5,6 +5,7 @@
 // are not finite.
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <cmath>
 #include <limits>
@@ -81,6 +82,39 @@ TEST(SquareRootRows, KeepTheNormalEquationsWhenJtJIsSingular) {
   EXPECT_LT(c.jtj, 1e-14);
   EXPECT_LT(c.jtf, 1e-14);
   EXPECT_LT(c.f2, 1e-14);
+}
+
+TEST(SquareRootRows, KeepTheCostWhenJtJIsNearlySingular) {
+  // Two columns equal to 1e-13 (a translation the rows barely tell from a
+  // rotation): J^T J is singular up to the rounding of its entries, and its
+  // Cholesky factor, when it has one, has a pivot of rounding size. The cost
+  // must still be exact, and J^T J and the gradient along the
+  // well-determined column kept.
+  std::mt19937_64 rng(13);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  int factored = 0;  // trials whose J^T J has a Cholesky factor
+  for (int trial = 0; trial < 40; ++trial) {
+    const int n = 60;
+    JacobianRows j(n, 3);
+    Eigen::VectorXd f(n);
+    for (int i = 0; i < n; ++i) {
+      j(i, 0) = normal(rng);
+      j(i, 1) = j(i, 0) * (1.0 + 1e-13 * normal(rng));
+      j(i, 2) = 60.0 * normal(rng);
+      f[i] = 0.2 + 0.05 * normal(rng);
+    }
+    const CostModel::NormalEquations ne = normal_equations_of(j, f);
+    if (Eigen::LLT<Eigen::Matrix3d>(ne.jtj).info() == Eigen::Success) ++factored;
+    Eigen::Vector4d rows;
+    Eigen::Matrix<double, 4, 3> jacobian;
+    square_root_rows(ne, rows.data(), jacobian.data());
+    EXPECT_NEAR(rows.squaredNorm(), ne.f2, 1e-12 * ne.f2) << trial;
+    EXPECT_LT((jacobian.transpose() * jacobian - ne.jtj).cwiseAbs().maxCoeff(),
+              1e-12 * ne.jtj.cwiseAbs().maxCoeff())
+        << trial;
+    EXPECT_NEAR((jacobian.transpose() * rows)[2], ne.jtf[2], 1e-6 * ne.jtf.norm()) << trial;
+  }
+  EXPECT_GT(factored, 0) << "no trial took the Cholesky path";
 }
 
 TEST(SquareRootRows, AreNaNForRowsThatAreNotFinite) {
