@@ -216,6 +216,32 @@ void histogram_at_least_u8(const std::uint8_t* x, std::size_t n, std::uint8_t lo
     if (x[i] >= low) ++histogram[x[i]];
 }
 
+// From the far end, 32 cells per compare: the equal cells of a block are
+// its movemask's bits, marked from the highest down. (The SWAR word scan it
+// replaced read 8 cells a step and, when the ties of the k-th value lay near
+// the sensor, crossed most of the row: half of k-strongest's time.)
+std::size_t mark_last_equal_u8(const std::uint8_t* x, std::size_t n, std::uint8_t value,
+                               std::size_t needed, std::uint8_t* mask) {
+  const __m256i v = _mm256_set1_epi8(static_cast<char>(value));
+  std::size_t end = n, marked = 0;
+  for (; end >= 32 && marked < needed; end -= 32) {
+    auto bits = static_cast<std::uint32_t>(
+        _mm256_movemask_epi8(_mm256_cmpeq_epi8(load8(x + end - 32), v)));
+    for (; bits != 0 && marked < needed; ++marked) {
+      const int top = 31 - __builtin_clz(bits);
+      mask[end - 32 + static_cast<std::size_t>(top)] = 1;
+      bits &= ~(1u << top);
+    }
+  }
+  for (; end > 0 && marked < needed; --end) {
+    if (x[end - 1] == value) {
+      mask[end - 1] = 1;
+      ++marked;
+    }
+  }
+  return marked;
+}
+
 // q[x] for 32 byte lanes: sixteen in-lane 16-entry shuffles of the low nibble,
 // one per high nibble, merged by a binary tree on the high nibble's bits
 // (blendv takes each byte's top bit, so x << 3, 2, 1, 0 brings bit 4, 5, 6, 7
@@ -613,7 +639,8 @@ const RowOps& avx2_row_ops() {
   static const RowOps ops{prefix_u16,   limit_test_u16,  prefix_u64,     limit_test_u64,
                           rank_test_u8, rank_edge_u8,    direct_test_f64, line_screen_u16,
                           /*screen_prefix_u16=*/nullptr,
-                          histogram_at_least_u8,           /*screen_raw=*/true};
+                          histogram_at_least_u8,           mark_last_equal_u8,
+                          /*screen_raw=*/true};
   return ops;
 }
 

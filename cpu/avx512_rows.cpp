@@ -384,7 +384,8 @@ const RowOps& avx512_row_ops() {
   static const RowOps ops{prefix_u16,   limit_test_u16, prefix_u64,      limit_test_u64,
                           rank_test_u8, rank_edge_u8,   direct_test_f64, avx2_row_ops().line_screen_u16,
                           /*screen_prefix_u16=*/avx2_row_ops().prefix_u16,
-                          avx2_row_ops().histogram_at_least_u8, /*screen_raw=*/false};
+                          avx2_row_ops().histogram_at_least_u8,
+                          avx2_row_ops().mark_last_equal_u8, /*screen_raw=*/false};
   return ops;
 }
 

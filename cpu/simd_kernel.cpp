@@ -511,7 +511,8 @@ class SimdKernel final : public Kernel {
   // farther bin), without sorting. Candidates (x >= lowest) are a few
   // percent of a Navtech row, so the ISA's histogram_at_least_u8 visits only
   // them; without it, eight cells at a time are first tested for any byte
-  // that may be one (SWAR), and only those words are looked at.
+  // that may be one (SWAR), and only those words are looked at. The ties
+  // likewise: the ISA's mark_last_equal_u8, else a SWAR scan.
   BFAR_VECTOR_LOOPS void kstrongest_u8(const std::uint8_t* x, std::size_t g0, std::size_t g1,
                                        std::uint8_t* mask) {
     const int lowest = kstrongest_lowest_;  // smallest x with v(x) >= z_min
@@ -536,6 +537,10 @@ class SimdKernel final : public Kernel {
         const auto tau = static_cast<std::uint8_t>(v);
         for (std::size_t c = g0; c < g1; ++c) mask[c] = x[c] > tau;
         // The farthest cells equal to tau, from the far end of the gate.
+        if (ops_.mark_last_equal_u8 != nullptr) {
+          ops_.mark_last_equal_u8(x + g0, g1 - g0, tau, equal_needed, mask + g0);
+          return;
+        }
         std::size_t end = g1;
         for (; end >= g0 + 8 && equal_needed > 0; end -= 8) {
           if (!has_byte(load_word(x + end - 8), tau)) continue;

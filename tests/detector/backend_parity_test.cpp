@@ -153,6 +153,32 @@ TEST_P(BackendParity, FullSizeScansForEveryEstimator) {
     }
 }
 
+// k-strongest on Oxford-size rows, where the ties of the k-th value are
+// found from the far end (the ISAs' mark_last_equal_u8): Navtech-like rows,
+// rows of four values (ties by the thousand, the k-th value's anywhere in
+// the row), range gates whose ends are not multiples of a vector, and k
+// from 1 to more than the candidates.
+TEST_P(BackendParity, KStrongestTiesOnFullRows) {
+  const ScanU8 navtech = test::navtech_like(12, 3768, 21);
+  const ScanU8 ties = test::random_u8(12, 3768, 22, 58, 61);
+  for (const ScanU8* scan : {&navtech, &ties})
+    for (const int k : {1, 40, 333, 5000})
+      for (const double z_min : {0.0, 60.0})
+        for (const double max_range : {0.0, 97.3}) {
+          DetectorConfig c;
+          c.detector = DetectorKind::kstrongest;
+          c.k = k;
+          c.z_min = z_min;
+          if (max_range > 0.0) {
+            c.min_range_m = 2.51;
+            c.max_range_m = max_range;
+          }
+          const auto [expected, actual] = masks_of(c, GetParam(), *scan);
+          ASSERT_GT(expected.count(), 0u) << describe(c);
+          ASSERT_EQ(actual.mask, expected.mask) << describe(c);
+        }
+}
+
 // A Detections object reused from call to call (what the batch APIs do):
 // the cells a detector does not test (outside its range gate, invalid
 // azimuths) come out 0 although the previous call, by another detector, set
