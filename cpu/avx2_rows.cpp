@@ -217,11 +217,11 @@ void histogram_at_least_u8(const std::uint8_t* x, std::size_t n, std::uint8_t lo
 }
 
 // From the far end, 32 cells per compare: the equal cells of a block are
-// its movemask's bits, marked from the highest down. (The SWAR word scan it
-// replaced read 8 cells a step and, when the ties of the k-th value lay near
-// the sensor, crossed most of the row: half of k-strongest's time.)
-std::size_t mark_last_equal_u8(const std::uint8_t* x, std::size_t n, std::uint8_t value,
-                               std::size_t needed, std::uint8_t* mask) {
+// its movemask's bits, marked from the highest down. (The 8-cell SWAR scan
+// it replaced crossed most of the row when the ties of the k-th value lay
+// near the sensor: half of k-strongest's time.)
+void mark_last_equal_u8(const std::uint8_t* x, std::size_t n, std::uint8_t value,
+                        std::size_t needed, std::uint8_t* mask) {
   const __m256i v = _mm256_set1_epi8(static_cast<char>(value));
   std::size_t end = n, marked = 0;
   for (; end >= 32 && marked < needed; end -= 32) {
@@ -239,7 +239,6 @@ std::size_t mark_last_equal_u8(const std::uint8_t* x, std::size_t n, std::uint8_
       ++marked;
     }
   }
-  return marked;
 }
 
 // q[x] for 32 byte lanes: sixteen in-lane 16-entry shuffles of the low nibble,

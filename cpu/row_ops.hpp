@@ -116,15 +116,15 @@ struct RowOps {
   void (*screen_prefix_u16)(const std::uint8_t* x, std::size_t n, std::uint16_t* p);
 
   /// k-strongest's histogram: ++histogram[x[i]] for every i < n with x[i] >=
-  /// low (256 entries). Null where an ISA does not provide it.
+  /// low (256 entries).
   void (*histogram_at_least_u8)(const std::uint8_t* x, std::size_t n, std::uint8_t low,
                                 std::uint32_t* histogram);
 
   /// k-strongest's ties: sets mask[i] = 1 for the last `needed` cells i < n
   /// (from the far end) with x[i] == value, or all of them where there are
-  /// fewer; returns how many it set. Null where an ISA does not provide it.
-  std::size_t (*mark_last_equal_u8)(const std::uint8_t* x, std::size_t n, std::uint8_t value,
-                                    std::size_t needed, std::uint8_t* mask);
+  /// fewer.
+  void (*mark_last_equal_u8)(const std::uint8_t* x, std::size_t n, std::uint8_t value,
+                             std::size_t needed, std::uint8_t* mask);
 
   /// Whether the raw domain takes line_screen_u16 rather than limit_test_u16:
   /// where the ISA has no fast 256-entry lookup (AVX2). AVX-512's permutes

@@ -10,7 +10,6 @@
 //   * TM, and everything when the threshold or noise maps are requested.
 #include <algorithm>
 #include <array>
-#include <cstring>
 #include <limits>
 #include <optional>
 #include <vector>
@@ -510,78 +509,27 @@ class SimdKernel final : public Kernel {
   // and the farthest cells equal to it — the oracle's order (value, then the
   // farther bin), without sorting. Candidates (x >= lowest) are a few
   // percent of a Navtech row, so the ISA's histogram_at_least_u8 visits only
-  // them; without it, eight cells at a time are first tested for any byte
-  // that may be one (SWAR), and only those words are looked at. The ties
-  // likewise: the ISA's mark_last_equal_u8, else a SWAR scan.
+  // them, and its mark_last_equal_u8 finds the ties from the far end.
   BFAR_VECTOR_LOOPS void kstrongest_u8(const std::uint8_t* x, std::size_t g0, std::size_t g1,
                                        std::uint8_t* mask) {
     const int lowest = kstrongest_lowest_;  // smallest x with v(x) >= z_min
     std::array<std::uint32_t, 256> histogram{};
-    const std::uint8_t low = static_cast<std::uint8_t>(std::min(lowest, 255));
-    std::size_t i = g0;
-    if (lowest <= 255 && ops_.histogram_at_least_u8 != nullptr) {
-      ops_.histogram_at_least_u8(x + g0, g1 - g0, low, histogram.data());
-    } else if (lowest <= 255) {
-      for (; i + 8 <= g1; i += 8)
-        if (may_reach(load_word(x + i), low))
-          for (std::size_t j = i; j < i + 8; ++j)
-            if (x[j] >= low) ++histogram[x[j]];
-      for (; i < g1; ++i)
-        if (x[i] >= low) ++histogram[x[i]];
+    if (lowest <= 255) {
+      ops_.histogram_at_least_u8(x + g0, g1 - g0, static_cast<std::uint8_t>(lowest),
+                                 histogram.data());
     }
     const std::uint32_t k = static_cast<std::uint32_t>(c_.k);
     std::uint32_t above = 0;  // candidates greater than v
     for (int v = 255; v >= lowest; --v) {
       if (above + histogram[v] >= k) {
-        std::uint32_t equal_needed = k - above;
         const auto tau = static_cast<std::uint8_t>(v);
         for (std::size_t c = g0; c < g1; ++c) mask[c] = x[c] > tau;
-        // The farthest cells equal to tau, from the far end of the gate.
-        if (ops_.mark_last_equal_u8 != nullptr) {
-          ops_.mark_last_equal_u8(x + g0, g1 - g0, tau, equal_needed, mask + g0);
-          return;
-        }
-        std::size_t end = g1;
-        for (; end >= g0 + 8 && equal_needed > 0; end -= 8) {
-          if (!has_byte(load_word(x + end - 8), tau)) continue;
-          for (std::size_t c = end; c > end - 8 && equal_needed > 0; --c)
-            if (x[c - 1] == tau) {
-              mask[c - 1] = 1;
-              --equal_needed;
-            }
-        }
-        for (std::size_t c = end; c > g0 && equal_needed > 0; --c)
-          if (x[c - 1] == tau) {
-            mask[c - 1] = 1;
-            --equal_needed;
-          }
+        ops_.mark_last_equal_u8(x + g0, g1 - g0, tau, k - above, mask + g0);
         return;
       }
       above += histogram[v];
     }
     for (std::size_t c = g0; c < g1; ++c) mask[c] = x[c] >= lowest;  // fewer than k candidates
-  }
-
-  static std::uint64_t load_word(const std::uint8_t* p) noexcept {
-    std::uint64_t w;
-    std::memcpy(&w, p, 8);
-    return w;
-  }
-  static constexpr std::uint64_t kOnes = 0x0101010101010101ull;
-  static constexpr std::uint64_t kHighs = 0x8080808080808080ull;
-  // Whether some byte of w may be >= low: exact for bytes below 128 (the
-  // classic "has byte greater than n" test, n = low - 1 <= 127), and every
-  // byte with its high bit set counts, which only adds false positives.
-  static bool may_reach(std::uint64_t w, std::uint8_t low) noexcept {
-    if (low == 0) return true;
-    if (low > 128) return (w & kHighs) != 0;
-    const std::uint64_t n = static_cast<std::uint64_t>(low) - 1;
-    return (((w + kOnes * (127 - n)) | w) & kHighs) != 0;
-  }
-  // Whether some byte of w equals b (exact: "has zero byte" of w ^ b...b).
-  static bool has_byte(std::uint64_t w, std::uint8_t b) noexcept {
-    const std::uint64_t v = w ^ (kOnes * b);
-    return ((v - kOnes) & ~v & kHighs) != 0;
   }
 
   // ---- float rows --------------------------------------------------------------
