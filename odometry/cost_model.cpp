@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "bfar/odometry/costs.hpp"
@@ -64,13 +64,17 @@ double squared(const double* r) noexcept {
   return s;
 }
 
-// Ceres' correction of one block's rows for its loss (corrector.cc;
-// Triggs et al. eq. 10-11). The losses here (none, Huber, Cauchy, times
-// w >= 0) have rho'' <= 0 everywhere, where Ceres scales the Jacobian and
-// then the residual rows by sqrt(rho'), the order and arithmetic below.
-// Its curvature branch (rho'' > 0 and s > 0) is not reached by them; a
-// loss that reaches it makes the rows NaN rather than be approximated.
-// j may be null.
+// The losses whose rho'' <= 0 is known (for w >= 0), where Ceres' correction
+// of a block's rows (corrector.cc; Triggs et al. eq. 10-11) scales the
+// Jacobian and then the residual rows by sqrt(rho'): its curvature branch
+// (rho'' > 0 and s > 0) is never reached, so rho'' is not computed. A kind
+// added to LossKind does not compile into the model (corrected_row()) until
+// it is listed here, rather than be approximated.
+constexpr bool concave(LossKind kind) noexcept {
+  return kind == LossKind::none || kind == LossKind::huber || kind == LossKind::cauchy;
+}
+
+// That scaling, in Ceres' order and arithmetic; j may be null.
 template <int kRows>
 void scale_rows(double rho1, double* r, double* j) noexcept {
   const double sqrt_rho1 = std::sqrt(rho1);
@@ -78,22 +82,6 @@ void scale_rows(double rho1, double* r, double* j) noexcept {
     for (int k = 0; k < kRows * 3; ++k) j[k] *= sqrt_rho1;
   }
   for (int k = 0; k < kRows; ++k) r[k] *= sqrt_rho1;
-}
-
-template <int kRows>
-void correct(double s, const double rho[3], double* r, double* j) noexcept {
-  if (s != 0.0 && rho[2] > 0.0) {
-    r[0] = std::numeric_limits<double>::quiet_NaN();
-    return;
-  }
-  scale_rows<kRows>(rho[1], r, j);
-}
-
-// The losses whose rho'' <= 0 is known (for w >= 0), so that their rows can
-// be corrected without it (FoldedCostModel::concave_row()); a kind added
-// to LossKind is not one until it is listed here.
-constexpr bool concave(LossKind kind) noexcept {
-  return kind == LossKind::none || kind == LossKind::huber || kind == LossKind::cauchy;
 }
 
 template <class Kind>
@@ -118,47 +106,18 @@ class FoldedCostModel final : public CostModel {
   }
 
   void evaluate(const double* x, double* f, double* jacobian) const noexcept override {
-    const PoseRotation rot(x[2]);
-    const std::size_t n = terms_.size() * kRows + 1;  // column stride of the Jacobian
-    double rest = 0.0;  // sum_m w rho(s_m) - w rho'(s_m) s_m
-    for (std::size_t m = 0; m < terms_.size(); ++m) {
-      double* r = f + m * kRows;
-      double j[kRows * 3];
-      rest += corrected_row(m, x, rot, r, jacobian != nullptr ? j : nullptr);
-      if (jacobian == nullptr) continue;
-      for (int c = 0; c < 3; ++c) {
-        for (int row = 0; row < kRows; ++row) jacobian[c * n + m * kRows + row] = j[row * 3 + c];
-      }
-    }
-    // Rounding can leave the rest a hair below 0 where it is 0 or tiny
-    // (residuals in or near the loss's quadratic region); NaN stays NaN.
-    f[n - 1] = std::sqrt(std::max(rest, 0.0));
-    if (jacobian != nullptr) {
-      for (int c = 0; c < 3; ++c) jacobian[c * n + n - 1] = 0.0;
-    }
+    with_loss([&](auto loss) { fill_rows<decltype(loss)::value>(x, f, jacobian); });
   }
 
   // The rows of evaluate(), one correspondence at a time, summed into the
   // upper triangle of J^T J, J^T f and |f|^2 in correspondence order; the
-  // last row (the rest) adds only to |f|^2: its Jacobian row is zero. The
-  // loss is a template argument, so the per-row switch and Huber's
-  // curvature division are gone (same rows: concave_row()).
+  // last row (the rest) adds only to |f|^2: its Jacobian row is zero.
   void normal_equations(const double* x, NormalEquations& out) const noexcept override {
-    switch (loss_kind_) {
-      case LossKind::huber: return sum_normal_equations<LossKind::huber>(x, out);
-      case LossKind::cauchy: return sum_normal_equations<LossKind::cauchy>(x, out);
-      case LossKind::none:
-      default: return sum_normal_equations<LossKind::none>(x, out);
-    }
+    with_loss([&](auto loss) { sum_normal_equations<decltype(loss)::value>(x, out); });
   }
 
   double squared_norm(const double* x) const noexcept override {
-    switch (loss_kind_) {
-      case LossKind::huber: return sum_squared_norm<LossKind::huber>(x);
-      case LossKind::cauchy: return sum_squared_norm<LossKind::cauchy>(x);
-      case LossKind::none:
-      default: return sum_squared_norm<LossKind::none>(x);
-    }
+    return with_loss([&](auto loss) { return sum_squared_norm<decltype(loss)::value>(x); });
   }
 
   Start start(const double* x) const noexcept override {
@@ -190,6 +149,41 @@ class FoldedCostModel final : public CostModel {
   }
 
  private:
+  // f(std::integral_constant<LossKind, kind>) for this model's loss: the
+  // loss is a template argument of the loops, so the per-row switch and
+  // Huber's curvature division stay out of them.
+  template <class F>
+  decltype(auto) with_loss(F&& f) const noexcept {
+    switch (loss_kind_) {
+      case LossKind::huber: return f(std::integral_constant<LossKind, LossKind::huber>{});
+      case LossKind::cauchy: return f(std::integral_constant<LossKind, LossKind::cauchy>{});
+      case LossKind::none:
+      default: return f(std::integral_constant<LossKind, LossKind::none>{});
+    }
+  }
+
+  template <LossKind kLoss>
+  void fill_rows(const double* x, double* f, double* jacobian) const noexcept {
+    const PoseRotation rot(x[2]);
+    const std::size_t n = terms_.size() * kRows + 1;  // column stride of the Jacobian
+    double rest = 0.0;  // sum_m w rho(s_m) - w rho'(s_m) s_m
+    for (std::size_t m = 0; m < terms_.size(); ++m) {
+      double* r = f + m * kRows;
+      double j[kRows * 3];
+      rest += corrected_row<kLoss>(m, x, rot, r, jacobian != nullptr ? j : nullptr);
+      if (jacobian == nullptr) continue;
+      for (int c = 0; c < 3; ++c) {
+        for (int row = 0; row < kRows; ++row) jacobian[c * n + m * kRows + row] = j[row * 3 + c];
+      }
+    }
+    // Rounding can leave the rest a hair below 0 where it is 0 or tiny
+    // (residuals in or near the loss's quadratic region); NaN stays NaN.
+    f[n - 1] = std::sqrt(std::max(rest, 0.0));
+    if (jacobian != nullptr) {
+      for (int c = 0; c < 3; ++c) jacobian[c * n + n - 1] = 0.0;
+    }
+  }
+
   template <LossKind kLoss>
   void sum_normal_equations(const double* x, NormalEquations& out) const noexcept {
     const PoseRotation rot(x[2]);
@@ -198,7 +192,7 @@ class FoldedCostModel final : public CostModel {
     for (std::size_t m = 0; m < terms_.size(); ++m) {
       double r[kRows];
       double j[kRows * 3];
-      rest += concave_row<kLoss>(m, x, rot, r, j);
+      rest += corrected_row<kLoss>(m, x, rot, r, j);
       for (int row = 0; row < kRows; ++row) {
         const double* jr = j + 3 * row;
         h00 += jr[0] * jr[0];
@@ -224,36 +218,24 @@ class FoldedCostModel final : public CostModel {
     double f2 = 0.0, rest = 0.0;
     for (std::size_t m = 0; m < terms_.size(); ++m) {
       double r[kRows];
-      rest += concave_row<kLoss>(m, x, rot, r, nullptr);
+      rest += corrected_row<kLoss>(m, x, rot, r, nullptr);
       for (int row = 0; row < kRows; ++row) f2 += r[row] * r[row];
     }
     return f2 + std::max(rest, 0.0);
   }
 
-  // corrected_row() for a loss known to be concave: the same rho, rho' and
-  // scaling, without rho'' (never > 0 for it).
+  // Correspondence m's rows r and Jacobian rows j (may be null) at x, as
+  // Ceres corrects them for the loss; returns its share of the last row's
+  // rest, w rho(s) - w rho'(s) s.
   template <LossKind kLoss>
-  double concave_row(std::size_t m, const double* x, const PoseRotation& rot, double* r,
-                     double* j) const noexcept {
+  double corrected_row(std::size_t m, const double* x, const PoseRotation& rot, double* r,
+                       double* j) const noexcept {
     static_assert(concave(kLoss));
     Kind::evaluate(terms_[m], x, rot, r, j);
     const double s = squared<kRows>(r);
     double rho[3];
     weighted_rho_of<kLoss, false>(loss_scale_, weights_[m], s, rho);
     scale_rows<kRows>(rho[1], r, j);
-    return rho[0] - rho[1] * s;
-  }
-
-  // Correspondence m's rows r and Jacobian rows j (may be null) at x, as
-  // Ceres corrects them for the loss; returns its share of the last row's
-  // rest, w rho(s) - w rho'(s) s.
-  double corrected_row(std::size_t m, const double* x, const PoseRotation& rot, double* r,
-                       double* j) const noexcept {
-    Kind::evaluate(terms_[m], x, rot, r, j);
-    const double s = squared<kRows>(r);
-    double rho[3];
-    weighted_rho(loss_kind_, loss_scale_, weights_[m], s, rho);
-    correct<kRows>(s, rho, r, j);
     return rho[0] - rho[1] * s;
   }
 

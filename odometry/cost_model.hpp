@@ -37,7 +37,8 @@
 // in Huber's linear tail sqrt(rho) grows like |r|^(1/2), whose Gauss-
 // Newton step overshoots to the far side; the correction exists to avoid
 // it.) The losses have rho'' <= 0 (robust_loss.hpp); a loss with rho'' > 0
-// would need Ceres' curvature term and makes the rows NaN instead.
+// would need Ceres' curvature term, and a kind not listed concave does not
+// compile into the model (cost_model.cpp).
 //
 // Why one function over all correspondences: with one Ceres residual block
 // per correspondence, Ceres spent its time on per-block bookkeeping (4.5 ms
