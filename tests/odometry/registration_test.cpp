@@ -22,6 +22,7 @@
 #include <numbers>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bfar/odometry/cost_model.hpp"
@@ -109,6 +110,27 @@ struct SquareRoots {
     return true;
   }
 };
+
+// TinySolver on `function` from `start` with tolerances that leave it at the
+// minimum.
+struct Solved {
+  Eigen::Vector3d x;
+  double final_cost = 0.0;
+  bool hit_iteration_limit = false;
+};
+template <class Function>
+Solved solve_tightly(const Function& function, const double* start) {
+  ceres::TinySolver<Function> solver;
+  solver.options.max_num_iterations = 200;
+  solver.options.function_tolerance = 1e-20;
+  solver.options.gradient_tolerance = 1e-15;
+  solver.options.parameter_tolerance = 1e-15;
+  Solved out{Eigen::Vector3d(start[0], start[1], start[2])};
+  const auto& summary = solver.Solve(function, &out.x);
+  out.final_cost = summary.final_cost;
+  out.hit_iteration_limit = summary.status == ceres::TinySolver<Function>::HIT_MAX_ITERATIONS;
+  return out;
+}
 
 bool near(double a, double b, double relative) {
   return std::abs(a - b) <= relative * (1.0 + std::abs(b));
@@ -233,33 +255,20 @@ TEST(Registration, TinySolverOnTheRowsReachesTheMinimumCeresSolveFinds) {
     ceres::Solve(options, &reference, &summary);
     ASSERT_TRUE(summary.IsSolutionUsable()) << what;
 
-    ceres::TinySolver<Rows> tiny;
-    tiny.options.max_num_iterations = 200;
-    tiny.options.function_tolerance = 1e-20;
-    tiny.options.gradient_tolerance = 1e-15;
-    tiny.options.parameter_tolerance = 1e-15;
-    Eigen::Vector3d x(start[0], start[1], start[2]);
-    const auto& tiny_summary = tiny.Solve(Rows{&model}, &x);
-    EXPECT_NE(tiny_summary.status, decltype(tiny)::HIT_MAX_ITERATIONS) << what;
-    EXPECT_NEAR(x[0], x_ref[0], 1e-7) << what;
-    EXPECT_NEAR(x[1], x_ref[1], 1e-7) << what;
-    EXPECT_NEAR(x[2], x_ref[2], 1e-8) << what;
-    EXPECT_TRUE(near(tiny_summary.final_cost, summary.final_cost, 1e-9)) << what;
+    // TinySolver on the rows, and on the four square-root rows registration
+    // hands it: the same minimum.
+    const Solved tiny = solve_tightly(Rows{&model}, start);
+    const Solved roots = solve_tightly(SquareRoots{&model}, start);
+    for (const auto& [solved, rows] : {std::pair{tiny, "rows"}, std::pair{roots, "square-root rows"}}) {
+      EXPECT_FALSE(solved.hit_iteration_limit) << what << ", " << rows;
+      EXPECT_NEAR(solved.x[0], x_ref[0], 1e-7) << what << ", " << rows;
+      EXPECT_NEAR(solved.x[1], x_ref[1], 1e-7) << what << ", " << rows;
+      EXPECT_NEAR(solved.x[2], x_ref[2], 1e-8) << what << ", " << rows;
+      EXPECT_TRUE(near(solved.final_cost, summary.final_cost, 1e-9)) << what << ", " << rows;
+    }
+    const Eigen::Vector3d& x = tiny.x;
     // The solved pose moved: the comparison is not of two untouched guesses.
     EXPECT_GT(std::hypot(x[0] - start[0], x[1] - start[1]), 1e-3) << what;
-    // The four square-root rows take TinySolver to the same minimum.
-    ceres::TinySolver<SquareRoots> roots;
-    roots.options.max_num_iterations = tiny.options.max_num_iterations;
-    roots.options.function_tolerance = tiny.options.function_tolerance;
-    roots.options.gradient_tolerance = tiny.options.gradient_tolerance;
-    roots.options.parameter_tolerance = tiny.options.parameter_tolerance;
-    Eigen::Vector3d y(start[0], start[1], start[2]);
-    const auto& roots_summary = roots.Solve(SquareRoots{&model}, &y);
-    EXPECT_NE(roots_summary.status, decltype(roots)::HIT_MAX_ITERATIONS) << what;
-    EXPECT_NEAR(y[0], x_ref[0], 1e-7) << what;
-    EXPECT_NEAR(y[1], x_ref[1], 1e-7) << what;
-    EXPECT_NEAR(y[2], x_ref[2], 1e-8) << what;
-    EXPECT_TRUE(near(roots_summary.final_cost, summary.final_cost, 1e-9)) << what;
 
     // Inliers as registration counts them: |r|^2 <= scale^2 at the solution.
     std::size_t within = 0;
