@@ -40,7 +40,7 @@ std::string_view to_string(RegistrationStatus status) noexcept {
 }
 
 // What the steps keep from round to round and scan to scan: one CostModel
-// per cost kind and the solver, whose buffers follow the round's rows.
+// per cost kind and the solver, on four rows whatever the round's size.
 struct Registration::Workspace {
   // The round's CostModel as the function TinySolver minimises (0.5 |f|^2;
   // cost_model.hpp), handed over as the four rows of square_root_rows.hpp,
