@@ -51,11 +51,26 @@ struct Hash64 {
   }
 };
 
-// Cells counted per block with 8-bit counters: at most 255, and a multiple
-// of 16 so that a 3768-bin row splits into whole 16-byte vectors with no
-// scalar tail per block (with 255, each block ended in 15 scalar cells, and
-// this function took 1.15-1.25x its time).
-constexpr std::size_t kCountBlock = 240;
+// Whether every cell of [row, row + n) equals `first` (== as the cell type
+// compares, so a NaN never does): stops at the first that does not, which in
+// a recorded scan is within its first few cells.
+template <class T>
+bool all_equal(const T* row, std::size_t n, T first) noexcept {
+  for (std::size_t b = 0; b < n; ++b)
+    if (!(row[b] == first)) return false;
+  return true;
+}
+
+// The number of 255s in a uint8 row. Most rows hold none, which the row's
+// maximum (a reduction that vectorises) shows without counting.
+BFAR_VECTOR_LOOPS std::size_t full_scale_cells(const std::uint8_t* row, std::size_t n) noexcept {
+  std::uint8_t most = 0;
+  for (std::size_t b = 0; b < n; ++b) most = std::max(most, row[b]);
+  if (most < 255) return 0;
+  std::size_t full = 0;
+  for (std::size_t b = 0; b < n; ++b) full += row[b] == 255;
+  return full;
+}
 
 template <class Step>
 bool out_of_order(std::size_t n, bool either_way, Step step) noexcept {
@@ -109,29 +124,17 @@ BFAR_VECTOR_LOOPS ScanFaults find_scan_faults(const ScanView<T>& scan,
   hash.add(scan.azimuths);
   hash.add(scan.bins);
   const std::size_t cells = scan.azimuths * scan.bins;
-  std::size_t full = 0, same = 0;
+  std::size_t full = 0;
+  bool blank = cells > 0;
   const T first = cells > 0 ? scan.row(0)[0] : T{};
   for (std::size_t a = 0; a < scan.azimuths; ++a) {
     const T* row = scan.row(a);
     hash.add_bytes(reinterpret_cast<const unsigned char*>(row), scan.bins * sizeof(T));
-    // Counts, not a branch or a bool chain, so that the loop vectorises; in
-    // blocks of 255 cells with 8-bit counters, which it does in byte lanes
-    // (with 32-bit counters each byte was widened twice, and counting was
-    // three quarters of this function).
-    for (std::size_t b0 = 0; b0 < scan.bins; b0 += kCountBlock) {
-      const std::size_t b1 = std::min(scan.bins, b0 + kCountBlock);
-      std::uint8_t block_same = 0, block_full = 0;
-      for (std::size_t b = b0; b < b1; ++b) {
-        block_same = static_cast<std::uint8_t>(block_same + (row[b] == first));
-        if constexpr (std::is_same_v<T, std::uint8_t>)
-          block_full = static_cast<std::uint8_t>(block_full + (row[b] == 255));
-      }
-      same += block_same;
-      full += block_full;
-    }
+    blank = blank && all_equal(row, scan.bins, first);
+    if constexpr (std::is_same_v<T, std::uint8_t>) full += full_scale_cells(row, scan.bins);
   }
   content_hash = hash.value() | 1;  // never 0, which FrameFeatures keeps for "not hashed"
-  f.blank = cells > 0 && same == cells;
+  f.blank = blank;
   f.saturated = cells > 0 && static_cast<double>(full) >=
                                  kSaturatedFraction * static_cast<double>(cells);
   std::size_t invalid = 0;

@@ -112,6 +112,17 @@ TEST(ScanFaults, EachFaultIsFoundAloneAndACleanScanHasNone) {
   ScanF32 flat = ScanF32::zeros(400, 100);
   std::fill(flat.data.begin(), flat.data.end(), 255.0f);
   EXPECT_EQ(find_scan_faults(flat.view(), hash).names(), "blank");
+  // One cell off the constant, in the last row, is not blank.
+  ScanU8 almost = ScanU8::zeros(400, 100);
+  almost.data.back() = 7;
+  EXPECT_EQ(find_scan_faults(almost.view(), hash), ScanFaults{});
+  // Full-scale cells are counted exactly at the threshold (a quarter of the
+  // cells), wherever in their rows they lie.
+  ScanU8 clipped = ScanU8::zeros(400, 100);
+  for (std::size_t i = 0; i < clipped.data.size() / 4; ++i) clipped.data[4 * i + i % 4] = 255;
+  EXPECT_EQ(find_scan_faults(clipped.view(), hash).names(), "saturated");
+  clipped.data[4 * 777 + 777 % 4] = 254;
+  EXPECT_EQ(find_scan_faults(clipped.view(), hash), ScanFaults{});
   // Angles sweeping the other way (a reversed preset) are in order.
   ScanU8 reversed = clean;
   for (auto& a : reversed.angles_rad) a = -a;
