@@ -33,6 +33,54 @@ using reference::RowF32;
 using reference::RowU8;
 using reference::RowU8Direct;
 
+// The cells the line screen left undecided (full windows), with the exact
+// test: the fixed-point window sums against the limit table. Undecided cells
+// cluster (around targets), so each cell's side sums are moved from the
+// previous cell's when that is closer than a window; modular uint64 sums stay
+// exact whatever the order of additions (domain.hpp). A free function on
+// plain values, so that its loop keeps them in registers (inlined into the
+// kernel's row loop, GCC kept the counters on the stack).
+struct ExactCells {
+  const std::uint8_t* x;
+  const std::uint32_t* cells;  ///< ascending
+  std::size_t n, train, guard;
+  const std::uint64_t* fixed;  ///< DomainTable::fixed
+  const std::uint64_t* limit;  ///< mean_limits of the full window
+  std::uint8_t* mask;
+};
+
+template <WindowStat Stat>
+[[gnu::noinline]] void exact_cells(const ExactCells job) {
+  const std::uint8_t* const x = job.x;
+  const std::uint64_t* const fixed = job.fixed;
+  const std::size_t t = job.train, g = job.guard;
+  const auto side = [&](std::size_t begin) {  // sum of fixed[x[j]], j in [begin, begin + t)
+    std::uint64_t sum = 0;
+    for (std::size_t j = begin; j < begin + t; ++j) sum += fixed[x[j]];
+    return sum;
+  };
+  std::size_t at = 0;  // the cell the sums belong to (none yet: k == 0)
+  std::uint64_t left = 0, right = 0;
+  for (std::size_t k = 0; k < job.n; ++k) {
+    const std::size_t i = job.cells[k];
+    if (k > 0 && i - at < t) {
+      for (std::size_t j = at; j < i; ++j) {  // both windows move one cell right per step
+        left += fixed[x[j - g]] - fixed[x[j - g - t]];
+        right += fixed[x[j + g + t + 1]] - fixed[x[j + g + 1]];
+      }
+    } else {
+      left = side(i - g - t);
+      right = side(i + g + 1);
+    }
+    at = i;
+    std::uint64_t u;
+    if constexpr (Stat == WindowStat::sum) u = left + right;
+    else if constexpr (Stat == WindowStat::max_side) u = std::max(left, right);
+    else u = std::min(left, right);
+    job.mask[i] = u < job.limit[x[i]];
+  }
+}
+
 // How a uint8 scan's full-window cells are evaluated.
 enum class U8Path { lines, limit16, limit64, rank8, trimmed, reference, level, kstrongest };
 
@@ -276,37 +324,21 @@ class SimdKernel final : public Kernel {
   }
 
   // The cells the line screen left undecided (full windows), with the exact
-  // test: the fixed-point window sums against the limit table. Undecided
-  // cells cluster (around targets), so each cell's side sums are moved from
-  // the previous cell's when that is closer than a window; modular uint64
-  // sums stay exact whatever the order of additions (domain.hpp).
+  // test (exact_cells below).
   void exact_cells_u8(const std::uint8_t* x, const std::uint32_t* cells, std::size_t n,
                       std::uint8_t* mask) const {
-    const std::size_t t = static_cast<std::size_t>(c_.train), g = static_cast<std::size_t>(c_.guard);
-    const std::uint64_t* fixed = table_.fixed.data();
-    const auto side = [&](std::size_t begin) {  // sum of fixed[x[j]], j in [begin, begin + t)
-      std::uint64_t sum = 0;
-      for (std::size_t j = begin; j < begin + t; ++j) sum += fixed[x[j]];
-      return sum;
-    };
-    std::size_t at = 0;  // the cell the sums belong to (none yet: k == 0)
-    std::uint64_t left = 0, right = 0;
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::size_t i = cells[k];
-      if (k > 0 && i - at < t) {
-        for (std::size_t j = at; j < i; ++j) {  // both windows move one cell right per step
-          left += fixed[x[j - g]] - fixed[x[j - g - t]];
-          right += fixed[x[j + g + t + 1]] - fixed[x[j + g + 1]];
-        }
-      } else {
-        left = side(i - g - t);
-        right = side(i + g + 1);
-      }
-      at = i;
-      const std::uint64_t u = stat_ == WindowStat::sum        ? left + right
-                              : stat_ == WindowStat::max_side ? std::max(left, right)
-                                                              : std::min(left, right);
-      mask[i] = u < limit64_[x[i]];
+    const ExactCells job{x,
+                         cells,
+                         n,
+                         static_cast<std::size_t>(c_.train),
+                         static_cast<std::size_t>(c_.guard),
+                         table_.fixed.data(),
+                         limit64_.data(),
+                         mask};
+    switch (stat_) {
+      case WindowStat::sum: exact_cells<WindowStat::sum>(job); break;
+      case WindowStat::max_side: exact_cells<WindowStat::max_side>(job); break;
+      case WindowStat::min_side: exact_cells<WindowStat::min_side>(job); break;
     }
   }
 
