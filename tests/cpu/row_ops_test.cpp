@@ -1,9 +1,9 @@
 // The line screen row op of each ISA on its own (row_ops.hpp, LineScreen),
-// against the exact integer test. The backends' masks are checked against
-// the oracle in backend_parity_test.cpp; this pins the screen's contract
-// directly, for the screen each ISA's row ops carry (AVX-512 carries AVX2's,
-// which it runs for the amplitude and power domains; it decides the raw
-// domain by its limit table).
+// against the exact integer test, and the prefix sums it reads. The
+// backends' masks are checked against the oracle in backend_parity_test.cpp;
+// this pins the screen's contract directly, for the screen each ISA's row
+// ops carry (AVX-512 carries AVX2's, which it runs for the amplitude and
+// power domains; it decides the raw domain by its limit table).
 //
 // Contract: a cell marked 1 is a detection, a cell left 0 and not listed is
 // not, and the listed (undecided) cells are ascending, each once.
@@ -128,6 +128,40 @@ TEST_P(LineScreenRowOp, SureAndRejectedCellsAgreeWithTheExactTest) {
   EXPECT_GT(sure_total, 0);       // the raw domain decides detections in float
   EXPECT_GT(undecided_total, 0);  // and cells on the threshold are left to the exact test
 }
+
+// The uint16 prefix sums every CA/GO/SO path reads: p[i] = x[0] + ... +
+// x[i-1] mod 2^16 for every length (whole vectors, tails, none), on rows
+// that wrap (all 255) and on Navtech-like rows; nothing past p[n] is written.
+class PrefixSumsRowOp : public LineScreenRowOp {};
+
+TEST_P(PrefixSumsRowOp, AreTheModularSumsForEveryLength) {
+  const RowOps& ops = GetParam().ops();
+  std::mt19937_64 rng(17);
+  std::vector<std::size_t> lengths;
+  for (std::size_t n = 0; n <= 100; ++n) lengths.push_back(n);
+  for (const std::size_t n : {255, 256, 257, 1000, 3768, 4095}) lengths.push_back(n);
+  for (const auto prefix : {ops.prefix_u16, ops.screen_prefix_u16}) {
+    if (prefix == nullptr) continue;
+    for (const std::size_t n : lengths) {
+      for (const bool full : {false, true}) {
+        std::vector<std::uint8_t> x = full ? std::vector<std::uint8_t>(n, 255) : test_row(rng, n);
+        std::vector<std::uint16_t> p(n + 2, 0xBEEF);
+        prefix(x.data(), n, p.data());
+        std::uint16_t sum = 0;
+        for (std::size_t i = 0; i <= n; ++i) {
+          ASSERT_EQ(p[i], sum) << GetParam().name << " n " << n << (full ? " (all 255)" : "") << " at " << i;
+          if (i < n) sum = static_cast<std::uint16_t>(sum + x[i]);
+        }
+        ASSERT_EQ(p[n + 1], 0xBEEF) << GetParam().name << " wrote past p[n], n " << n;
+      }
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Isas, PrefixSumsRowOp,
+                         testing::Values(Isa{"avx2", cpu_supports_avx2, avx2_row_ops},
+                                         Isa{"avx512", cpu_supports_avx512, avx512_row_ops}),
+                         [](const testing::TestParamInfo<Isa>& param) { return std::string(param.param.name); });
 
 INSTANTIATE_TEST_SUITE_P(Isas, LineScreenRowOp,
                          testing::Values(Isa{"avx2", cpu_supports_avx2, avx2_row_ops},
