@@ -16,9 +16,9 @@ namespace {
 // bit shifts (which run on more ports than byte shifts and shuffles), then
 // each word's total to the next word, then lane 0's total to lane 1. Two
 // blocks per step have independent scans, so only two adds and the
-// broadcasts of the last lane are on the carry chain. (The 128-bit scan with
-// three byte shifts per eight cells it replaced was bound by the shuffle
-// port on Skylake: 1.25x this one's least time per row.)
+// broadcasts of the last lane are on the carry chain. (The 128-bit scan it
+// replaced, three byte shifts per eight cells, all on Skylake-SP's one
+// shuffle port, took 1.28x this one's least time per row there.)
 inline __m256i word_totals(__m256i v) {  // word 3 of each 64-bit word, in all four of its words
   __m256i t = _mm256_srli_epi64(v, 48);
   t = _mm256_or_si256(t, _mm256_slli_epi64(t, 16));

@@ -324,7 +324,7 @@ class SimdKernel final : public Kernel {
   }
 
   // The cells the line screen left undecided (full windows), with the exact
-  // test (exact_cells below).
+  // test (exact_cells, above the class).
   void exact_cells_u8(const std::uint8_t* x, const std::uint32_t* cells, std::size_t n,
                       std::uint8_t* mask) const {
     const ExactCells job{x,
