@@ -24,15 +24,18 @@ inline __m256i word_totals(__m256i v) {  // word 3 of each 64-bit word, in all f
   t = _mm256_or_si256(t, _mm256_slli_epi64(t, 16));
   return _mm256_or_si256(t, _mm256_slli_epi64(t, 32));
 }
+inline __m256i lane_totals(__m256i v) {  // word 7 of each 128-bit lane, in all eight of its words
+  return _mm256_shuffle_epi8(v, _mm256_set1_epi16(0x0F0E));
+}
 inline __m256i scan16_u16(__m256i v) {
   v = _mm256_add_epi16(v, _mm256_slli_epi64(v, 16));
   v = _mm256_add_epi16(v, _mm256_slli_epi64(v, 32));
   v = _mm256_add_epi16(v, _mm256_slli_si256(word_totals(v), 8));
-  const __m256i lane_total = _mm256_shuffle_epi8(v, _mm256_set1_epi16(0x0F0E));
-  return _mm256_add_epi16(v, _mm256_permute2x128_si256(lane_total, lane_total, 0x08));
+  const __m256i t = lane_totals(v);
+  return _mm256_add_epi16(v, _mm256_permute2x128_si256(t, t, 0x08));
 }
-inline __m256i last_u16(__m256i v) {  // lane 15 in all lanes
-  return _mm256_permute4x64_epi64(_mm256_shuffle_epi8(v, _mm256_set1_epi16(0x0F0E)), 0xFF);
+inline __m256i last_u16(__m256i v) {  // word 15 in all sixteen
+  return _mm256_permute4x64_epi64(lane_totals(v), 0xFF);
 }
 
 void prefix_u16(const std::uint8_t* x, std::size_t n, std::uint16_t* p) {

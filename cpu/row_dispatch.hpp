@@ -1,8 +1,9 @@
 // Run-time row-op settings turned into template arguments, shared by the ISA
 // translation units (avx2_rows.cpp, avx512_rows.cpp) so that each keeps only
-// its kernels. Nothing here is compiled on its own: each function template is
-// instantiated with an ISA file's own lambda, a type local to that file, so
-// no code compiled for one ISA can be linked into another (row_ops.hpp).
+// its kernels, and by the portable driver (simd_kernel.cpp). Nothing here is
+// compiled on its own: each function template is instantiated with a file's
+// own lambda, a type local to that file, so no code compiled for one ISA can
+// be linked into another (row_ops.hpp).
 #pragma once
 
 #include "bfar/cpu/row_ops.hpp"

@@ -18,6 +18,7 @@
 #include <emmintrin.h>
 #endif
 
+#include "bfar/cpu/row_dispatch.hpp"
 #include "bfar/cpu/row_ops.hpp"
 #include "bfar/cpu/cpu_backends.hpp"
 #include "bfar/cpu/line_screen.hpp"
@@ -37,23 +38,14 @@ using reference::RowU8Direct;
 // test: the fixed-point window sums against the limit table. Undecided cells
 // cluster (around targets), so each cell's side sums are moved from the
 // previous cell's when that is closer than a window; modular uint64 sums stay
-// exact whatever the order of additions (domain.hpp). A free function on
-// plain values, so that its loop keeps them in registers (inlined into the
-// kernel's row loop, GCC kept the counters on the stack).
-struct ExactCells {
-  const std::uint8_t* x;
-  const std::uint32_t* cells;  ///< ascending
-  std::size_t n, train, guard;
-  const std::uint64_t* fixed;  ///< DomainTable::fixed
-  const std::uint64_t* limit;  ///< mean_limits of the full window
-  std::uint8_t* mask;
-};
-
+// exact whatever the order of additions (domain.hpp). `cells` ascending,
+// `fixed` DomainTable::fixed, `limit` the full window's mean_limits. A free
+// function on plain values, so that its loop keeps them in registers
+// (inlined into the kernel's row loop, GCC kept the counters on the stack).
 template <WindowStat Stat>
-[[gnu::noinline]] void exact_cells(const ExactCells job) {
-  const std::uint8_t* const x = job.x;
-  const std::uint64_t* const fixed = job.fixed;
-  const std::size_t t = job.train, g = job.guard;
+[[gnu::noinline]] void exact_cells(const std::uint8_t* x, const std::uint32_t* cells, std::size_t n,
+                                   std::size_t t, std::size_t g, const std::uint64_t* fixed,
+                                   const std::uint64_t* limit, std::uint8_t* mask) {
   const auto side = [&](std::size_t begin) {  // sum of fixed[x[j]], j in [begin, begin + t)
     std::uint64_t sum = 0;
     for (std::size_t j = begin; j < begin + t; ++j) sum += fixed[x[j]];
@@ -61,8 +53,8 @@ template <WindowStat Stat>
   };
   std::size_t at = 0;  // the cell the sums belong to (none yet: k == 0)
   std::uint64_t left = 0, right = 0;
-  for (std::size_t k = 0; k < job.n; ++k) {
-    const std::size_t i = job.cells[k];
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = cells[k];
     if (k > 0 && i - at < t) {
       for (std::size_t j = at; j < i; ++j) {  // both windows move one cell right per step
         left += fixed[x[j - g]] - fixed[x[j - g - t]];
@@ -77,7 +69,7 @@ template <WindowStat Stat>
     if constexpr (Stat == WindowStat::sum) u = left + right;
     else if constexpr (Stat == WindowStat::max_side) u = std::max(left, right);
     else u = std::min(left, right);
-    job.mask[i] = u < job.limit[x[i]];
+    mask[i] = u < limit[x[i]];
   }
 }
 
@@ -327,19 +319,11 @@ class SimdKernel final : public Kernel {
   // test (exact_cells, above the class).
   void exact_cells_u8(const std::uint8_t* x, const std::uint32_t* cells, std::size_t n,
                       std::uint8_t* mask) const {
-    const ExactCells job{x,
-                         cells,
-                         n,
-                         static_cast<std::size_t>(c_.train),
-                         static_cast<std::size_t>(c_.guard),
-                         table_.fixed.data(),
-                         limit64_.data(),
-                         mask};
-    switch (stat_) {
-      case WindowStat::sum: exact_cells<WindowStat::sum>(job); break;
-      case WindowStat::max_side: exact_cells<WindowStat::max_side>(job); break;
-      case WindowStat::min_side: exact_cells<WindowStat::min_side>(job); break;
-    }
+    with_stat(stat_, [&](auto stat) {
+      exact_cells<decltype(stat)::value>(x, cells, n, static_cast<std::size_t>(c_.train),
+                                         static_cast<std::size_t>(c_.guard), table_.fixed.data(),
+                                         limit64_.data(), mask);
+    });
   }
 
   // OS at the range ends with the ISA's vectors where it has them, each cell

@@ -51,25 +51,13 @@ struct Hash64 {
   }
 };
 
-// Whether every cell of [row, row + n) equals `first` (== as the cell type
-// compares, so a NaN never does): stops at the first that does not, which in
-// a recorded scan is within its first few cells.
-template <class T>
-bool all_equal(const T* row, std::size_t n, T first) noexcept {
-  for (std::size_t b = 0; b < n; ++b)
-    if (!(row[b] == first)) return false;
-  return true;
-}
-
 // The number of 255s in a uint8 row. Most rows hold none, which the row's
 // maximum (a reduction that vectorises) shows without counting.
 BFAR_VECTOR_LOOPS std::size_t full_scale_cells(const std::uint8_t* row, std::size_t n) noexcept {
   std::uint8_t most = 0;
   for (std::size_t b = 0; b < n; ++b) most = std::max(most, row[b]);
   if (most < 255) return 0;
-  std::size_t full = 0;
-  for (std::size_t b = 0; b < n; ++b) full += row[b] == 255;
-  return full;
+  return static_cast<std::size_t>(std::count(row, row + n, std::uint8_t{255}));
 }
 
 template <class Step>
@@ -130,7 +118,9 @@ BFAR_VECTOR_LOOPS ScanFaults find_scan_faults(const ScanView<T>& scan,
   for (std::size_t a = 0; a < scan.azimuths; ++a) {
     const T* row = scan.row(a);
     hash.add_bytes(reinterpret_cast<const unsigned char*>(row), scan.bins * sizeof(T));
-    blank = blank && all_equal(row, scan.bins, first);
+    // Stops at the first cell off the constant (== as the cell type compares,
+    // so a NaN never equals it): in a recorded scan, within row 0.
+    blank = blank && std::all_of(row, row + scan.bins, [first](T v) { return v == first; });
     if constexpr (std::is_same_v<T, std::uint8_t>) full += full_scale_cells(row, scan.bins);
   }
   content_hash = hash.value() | 1;  // never 0, which FrameFeatures keeps for "not hashed"
