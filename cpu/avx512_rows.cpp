@@ -114,6 +114,83 @@ std::size_t limit_test_u16(const std::uint8_t* x, const std::uint16_t* p, std::s
   });
 }
 
+// The line screen (row_ops.hpp, LineScreen), 32 cells per step in two float
+// halves of 16 (cells 0-15, then 16-31), whose compare masks join into one
+// 32-bit mask in cell order.
+template <WindowStat Stat, int Lines, bool Exact>
+std::size_t line_screen(const std::uint8_t* x, const std::uint16_t* p, std::size_t lo,
+                        std::size_t hi, int train, int guard, const LineScreen& screen,
+                        std::uint8_t* mask, std::uint32_t* undecided, std::size_t* count) {
+  const std::size_t t = static_cast<std::size_t>(train), g = static_cast<std::size_t>(guard);
+  __m512 slope[Lines], keep_above[Lines];
+  for (int k = 0; k < Lines; ++k) {
+    slope[k] = _mm512_set1_ps(screen.slope[k]);
+    keep_above[k] = _mm512_set1_ps(screen.keep_above[k]);
+  }
+  const __m512 detect_above = _mm512_set1_ps(screen.detect_above);
+  const __m512i one = _mm512_set1_epi8(1);
+  // 32 cells below first_kept are rejected with one byte compare (most of a
+  // row, when b is large).
+  const int first_kept = screen.first_kept;
+  const __m256i kept_from = _mm256_set1_epi8(static_cast<char>(first_kept > 255 ? 255 : first_kept));
+  std::size_t n = *count;
+  std::size_t done = lo;  // cells before this were reported by an earlier step
+  std::size_t i = lo;
+  for (; i < hi; i += 32) {
+    if (i + 32 > hi) {  // one overlapping vector instead of a scalar tail
+      if (hi - lo < 32) break;
+      i = hi - 32;
+    }
+    const __m256i cut = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(x + i));
+    if (first_kept > 0 &&
+        (first_kept > 255 || _mm256_movemask_epi8(_mm256_cmpeq_epi8(_mm256_max_epu8(cut, kept_from), cut)) == 0)) {
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(mask + i), _mm256_setzero_si256());
+      done = i + 32;
+      continue;
+    }
+    const __m512i u = window_u16<Stat>(p, i, t, g);
+    const __m512 fu[2] = {_mm512_cvtepi32_ps(_mm512_cvtepu16_epi32(_mm512_castsi512_si256(u))),
+                          _mm512_cvtepi32_ps(_mm512_cvtepu16_epi32(_mm512_extracti64x4_epi64(u, 1)))};
+    const __m512 fx[2] = {_mm512_cvtepi32_ps(_mm512_cvtepu8_epi32(_mm256_castsi256_si128(cut))),
+                          _mm512_cvtepi32_ps(_mm512_cvtepu8_epi32(_mm256_extracti128_si256(cut, 1)))};
+    std::uint32_t kept = 0, hit = 0;
+    for (int h = 0; h < 2; ++h) {
+      const __m512 r0 = _mm512_fnmadd_ps(slope[0], fu[h], fx[h]);  // x - slope * U
+      __mmask16 keep = _mm512_cmp_ps_mask(r0, keep_above[0], _CMP_GT_OQ);
+      for (int k = 1; k < Lines; ++k)
+        keep = _mm512_mask_cmp_ps_mask(keep, _mm512_fnmadd_ps(slope[k], fu[h], fx[h]), keep_above[k],
+                                       _CMP_GT_OQ);
+      const __mmask16 sure = Exact ? _mm512_mask_cmp_ps_mask(keep, r0, detect_above, _CMP_GT_OQ) : __mmask16{0};
+      kept |= static_cast<std::uint32_t>(keep) << (16 * h);
+      hit |= static_cast<std::uint32_t>(sure) << (16 * h);
+    }
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(mask + i),
+                        _mm512_castsi512_si256(_mm512_maskz_mov_epi8(hit, one)));
+    std::uint32_t open = kept & ~hit;
+    if (open == 0) {
+      done = i + 32;
+      continue;
+    }
+    // The cells an overlapping step repeats are dropped.
+    if (done > i) open &= ~static_cast<std::uint32_t>((std::uint64_t{1} << (done - i)) - 1u);
+    for (; open != 0; open &= open - 1)
+      undecided[n++] = static_cast<std::uint32_t>(i + static_cast<std::size_t>(__builtin_ctz(open)));
+    done = i + 32;
+  }
+  *count = n;
+  return i;
+}
+
+std::size_t line_screen_u16(const std::uint8_t* x, const std::uint16_t* p, std::size_t lo,
+                            std::size_t hi, int train, int guard, WindowStat stat,
+                            const LineScreen& screen, std::uint8_t* mask,
+                            std::uint32_t* undecided, std::size_t* count) {
+  return with_screen(stat, screen, [&](auto s, auto lines) {
+    return line_screen<decltype(s)::value, decltype(lines)::value, decltype(lines)::exact>(
+        x, p, lo, hi, train, guard, screen, mask, undecided, count);
+  });
+}
+
 // Gather fixed[x] for eight cells, scan them in the register (three shifted
 // adds: lane i gets the lanes i-1, i-2..i-3, i-4..i-7), add the running total.
 void prefix_u64(const std::uint8_t* x, std::size_t n, const std::uint64_t* fixed,
@@ -371,22 +448,27 @@ std::size_t direct_test_f64(const double* v, std::size_t lo, std::size_t hi, int
 
 }  // namespace
 
-// The line screen (amplitude and power domains) with its prefix sums, and
-// k-strongest's histogram, are AVX2's: on a Skylake-SP Xeon these paths ran
-// slower in 512-bit registers, whose float and permute work lowers the clock.
-// k-strongest's 64-lane loop took 1.40x AVX2's time on the real Oxford clip
-// (`bfar bench --input`: 3.10 against 2.21 ms a scan) and 1.3x on the
-// benchmark's scans (least times 2.11 against 1.65); AVX-512's 16-lane screen
-// on its own prefix sums 1.29x on bfar-paper (medians 3.74 against 2.89,
-// interleaved), and either half alone gained nothing. The raw domain keeps
-// this file's prefix sums and limit table.
-const RowOps& avx512_row_ops() {
-  static const RowOps ops{prefix_u16,   limit_test_u16, prefix_u64,      limit_test_u64,
-                          rank_test_u8, rank_edge_u8,   direct_test_f64, avx2_row_ops().line_screen_u16,
-                          /*screen_prefix_u16=*/avx2_row_ops().prefix_u16,
-                          avx2_row_ops().histogram_at_least_u8,
-                          avx2_row_ops().mark_last_equal_u8, /*screen_raw=*/false};
-  return ops;
+// k-strongest's histogram is AVX2's: on a Skylake-SP Xeon its 64-lane loop
+// took 1.40x AVX2's time on the real Oxford clip (`bfar bench --input`: 3.10
+// against 2.21 ms a scan) and 1.3x on the benchmark's scans (least times 2.11
+// against 1.65). The line screen of the amplitude and power domains is this
+// file's or AVX2's (with AVX2's prefix sums), by Avx512Screen: on that Xeon,
+// whose 512-bit float and permute work lowers the clock, this file's took
+// 1.29x AVX2's on bfar-paper (medians 3.74 against 2.89, interleaved); on an
+// AMD EPYC (Zen 5, full-width 512-bit units) 0.80x (bench/README.md). The raw
+// domain keeps this file's prefix sums and limit table either way.
+const RowOps& avx512_row_ops(Avx512Screen screen) {
+  static const RowOps wide{prefix_u16,   limit_test_u16, prefix_u64,      limit_test_u64,
+                           rank_test_u8, rank_edge_u8,   direct_test_f64, line_screen_u16,
+                           /*screen_prefix_u16=*/nullptr,
+                           avx2_row_ops().histogram_at_least_u8,
+                           avx2_row_ops().mark_last_equal_u8, /*screen_raw=*/false};
+  static const RowOps narrow{prefix_u16,   limit_test_u16, prefix_u64,      limit_test_u64,
+                             rank_test_u8, rank_edge_u8,   direct_test_f64, avx2_row_ops().line_screen_u16,
+                             /*screen_prefix_u16=*/avx2_row_ops().prefix_u16,
+                             avx2_row_ops().histogram_at_least_u8,
+                             avx2_row_ops().mark_last_equal_u8, /*screen_raw=*/false};
+  return screen == Avx512Screen::wide ? wide : narrow;
 }
 
 }  // namespace bfar::cpu

@@ -112,7 +112,8 @@ struct RowOps {
                                  std::uint32_t* undecided, std::size_t* undecided_count);
 
   /// The prefix sums (as prefix_u16) that line_screen_u16 reads, where an ISA
-  /// takes another's screen with it (AVX-512 takes AVX2's). Null: prefix_u16.
+  /// takes another's screen with it (AVX-512's Avx512Screen::avx2 takes
+  /// AVX2's). Null: prefix_u16.
   void (*screen_prefix_u16)(const std::uint8_t* x, std::size_t n, std::uint16_t* p);
 
   /// k-strongest's histogram: ++histogram[x[i]] for every i < n with x[i] >=
@@ -133,9 +134,23 @@ struct RowOps {
   bool screen_raw = false;
 };
 
+/// Which line screen (amplitude and power domains) AVX-512's row ops carry.
+/// Both are exact (the same masks); they differ in speed by CPU.
+enum class Avx512Screen {
+  wide,  ///< its own, 32 cells a step in 512-bit registers, on its own prefix sums
+  avx2,  ///< AVX2's, with AVX2's prefix sums: no 512-bit instruction on that path
+};
+
 /// The row primitives of each ISA; call only where cpu_supports_*() is true.
 const RowOps& avx2_row_ops();
-const RowOps& avx512_row_ops();
+const RowOps& avx512_row_ops(Avx512Screen screen);
+
+/// The AVX-512 screen for this machine: BFAR_AVX512_SCREEN=512 (wide) or 256
+/// (avx2) where set; otherwise wide on AMD, whose AVX-512 units (Zen 4 and
+/// later) run 512-bit float work at full clock, and avx2 on Intel, where it
+/// lowers the clock (measured on Skylake-SP; bench/README.md). Throws
+/// BackendError for any other value of the variable.
+Avx512Screen avx512_screen_for_this_cpu();
 
 /// Run-time CPU (and OS state) support.
 bool cpu_supports_avx2() noexcept;

@@ -11,7 +11,9 @@
 #include <algorithm>
 #include <array>
 #include <limits>
+#include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #if defined(__SSE2__)
@@ -668,11 +670,12 @@ class SimdBackend final : public Backend {
  public:
   using Supported = bool (*)() noexcept;
   using Ops = const RowOps& (*)();
-  SimdBackend(const char* name, const char* description, Supported is_supported, Ops ops)
-      : name_(name), description_(description), supported_(is_supported), ops_(ops) {}
+  using Describe = std::string (*)();
+  SimdBackend(const char* name, Describe describe_fn, Supported is_supported, Ops ops)
+      : name_(name), describe_(describe_fn), supported_(is_supported), ops_(ops) {}
 
   std::string_view name() const noexcept override { return name_; }
-  std::string describe() const override { return description_; }
+  std::string describe() const override { return describe_(); }
   bool supported() const noexcept override { return supported_(); }
   std::unique_ptr<Kernel> make_kernel(const DetectorConfig& config) const override {
     return std::make_unique<SimdKernel>(config, ops_());
@@ -680,24 +683,32 @@ class SimdBackend final : public Backend {
 
  private:
   const char* name_;
-  const char* description_;
+  Describe describe_;
   Supported supported_;
   Ops ops_;
 };
 
+const RowOps& avx512_ops_here() { return avx512_row_ops(avx512_screen_for_this_cpu()); }
+
+std::string describe_avx512() {
+  return std::string("AVX-512 F+BW: uint16 prefix sums, 32-lane tables (raw), ") +
+         (avx512_screen_for_this_cpu() == Avx512Screen::wide
+              ? "512-bit float line screen"
+              : "AVX2's float line screen and prefix sums (amplitude, power)") +
+         ", exact fix-up";
+}
+
+std::string describe_avx2() { return "AVX2: uint16 prefix sums, float line screen, exact fix-up"; }
+
 }  // namespace
 
 const Backend& avx512_backend() {
-  static const SimdBackend backend("avx512",
-                                   "AVX-512 F+BW: uint16 prefix sums, 32-lane tables (raw), "
-                                   "float line screen, exact fix-up",
-                                   cpu_supports_avx512, avx512_row_ops);
+  static const SimdBackend backend("avx512", describe_avx512, cpu_supports_avx512, avx512_ops_here);
   return backend;
 }
 
 const Backend& avx2_backend() {
-  static const SimdBackend backend("avx2", "AVX2: uint16 prefix sums, float line screen, exact fix-up",
-                                   cpu_supports_avx2, avx2_row_ops);
+  static const SimdBackend backend("avx2", describe_avx2, cpu_supports_avx2, avx2_row_ops);
   return backend;
 }
 

@@ -2,8 +2,10 @@
 // against the exact integer test, and the prefix sums it reads. The
 // backends' masks are checked against the oracle in backend_parity_test.cpp;
 // this pins the screen's contract directly, for the screen each ISA's row
-// ops carry (AVX-512 carries AVX2's, which it runs for the amplitude and
-// power domains; it decides the raw domain by its limit table).
+// ops carry: AVX2's, and both of AVX-512's (its own 512-bit one and AVX2's,
+// row_ops.hpp's Avx512Screen), whichever this CPU's backend picks. AVX-512
+// decides the raw domain by its limit table, so its screen is checked there
+// only here.
 //
 // Contract: a cell marked 1 is a detection, a cell left 0 and not listed is
 // not, and the listed (undecided) cells are ascending, each once.
@@ -30,6 +32,8 @@ struct Isa {
   bool (*supported)() noexcept;
   const RowOps& (*ops)();
 };
+const RowOps& avx512_wide() { return avx512_row_ops(Avx512Screen::wide); }
+const RowOps& avx512_narrow() { return avx512_row_ops(Avx512Screen::avx2); }
 void PrintTo(const Isa& isa, std::ostream* os) { *os << isa.name; }
 
 class LineScreenRowOp : public testing::TestWithParam<Isa> {
@@ -160,12 +164,14 @@ TEST_P(PrefixSumsRowOp, AreTheModularSumsForEveryLength) {
 
 INSTANTIATE_TEST_SUITE_P(Isas, PrefixSumsRowOp,
                          testing::Values(Isa{"avx2", cpu_supports_avx2, avx2_row_ops},
-                                         Isa{"avx512", cpu_supports_avx512, avx512_row_ops}),
+                                         Isa{"avx512_wide", cpu_supports_avx512, avx512_wide},
+                                         Isa{"avx512_avx2screen", cpu_supports_avx512, avx512_narrow}),
                          [](const testing::TestParamInfo<Isa>& param) { return std::string(param.param.name); });
 
 INSTANTIATE_TEST_SUITE_P(Isas, LineScreenRowOp,
                          testing::Values(Isa{"avx2", cpu_supports_avx2, avx2_row_ops},
-                                         Isa{"avx512", cpu_supports_avx512, avx512_row_ops}),
+                                         Isa{"avx512_wide", cpu_supports_avx512, avx512_wide},
+                                         Isa{"avx512_avx2screen", cpu_supports_avx512, avx512_narrow}),
                          [](const testing::TestParamInfo<Isa>& param) { return std::string(param.param.name); });
 
 }  // namespace

@@ -13,10 +13,12 @@
 
 #include "bfar/detector/detector.hpp"
 #include "bfar/core/domain.hpp"
+#include "bfar/core/error.hpp"
 #include "bfar/detector/registry.hpp"
 #include "compiled_backends.hpp"
 #include "naive_reference.hpp"
 #include "same_bits.hpp"
+#include "../scoped_env.hpp"
 #include "test_scans.hpp"
 
 namespace bfar {
@@ -395,6 +397,43 @@ TEST_P(BackendParity, Float32DiffersOnlyAtTheThreshold) {
     }
   }
   EXPECT_LE(differing, cells / 1000000 + 1) << differing << " of " << cells << " cells differ";
+}
+
+// AVX-512 carries two line screens for the amplitude and power domains (its
+// own 512-bit one, AVX2's; cpu/row_ops.hpp, Avx512Screen) and runs the one
+// this CPU prefers, so the parametrized tests above check only that one.
+// BFAR_AVX512_SCREEN forces either: both must give the oracle's masks.
+TEST(Avx512Screens, BothGiveTheOraclesMasksAndTheVariableIsChecked) {
+  test::skip_unless_supported("avx512");
+  const ScanU8 scan = test::navtech_like(24, 3768, 9);
+  for (const char* width : {"512", "256"}) {
+    const test::ScopedEnv forced("BFAR_AVX512_SCREEN", width);
+    const std::string described = find_backend("avx512").describe();
+    EXPECT_NE(described.find(width == std::string("512") ? "512-bit float line screen" : "AVX2's float line screen"),
+              std::string::npos)
+        << width << ": " << described;
+    for (auto estimator : {EstimatorKind::ca, EstimatorKind::go, EstimatorKind::so})
+      for (auto domain : {Domain::amplitude, Domain::power}) {
+        DetectorConfig c;  // the paper's detector: CA 10 + 2 a side, a 1, b 20 (amplitude)
+        c.estimator = estimator;
+        c.domain = domain;
+        c.train = 10;
+        c.guard = 2;
+        c.scale = 1.0;
+        c.offset = domain == Domain::amplitude ? 20.0 : 400.0;
+        const auto [expected, actual] = masks_of(c, "avx512", scan);
+        ASSERT_GT(expected.count(), 0u) << width << " " << describe(c);
+        ASSERT_EQ(actual.mask, expected.mask) << width << " " << describe(c);
+      }
+    expect_uint8_parity("avx512", OutputRequest{true, false, false}, 80);
+  }
+  const test::ScopedEnv wrong("BFAR_AVX512_SCREEN", "wide");
+  try {
+    Detector(DetectorConfig{}, "avx512");
+    FAIL() << "BFAR_AVX512_SCREEN=wide was accepted";
+  } catch (const BackendError& e) {
+    EXPECT_NE(std::string(e.what()).find("BFAR_AVX512_SCREEN: 'wide'"), std::string::npos) << e.what();
+  }
 }
 
 // A build with the oracle only (no SIMD, no OpenCL) has nothing to compare.

@@ -19,7 +19,6 @@
 #include <cstdlib>
 #include <limits>
 #include <new>
-#include <optional>
 #include <random>
 #include <string>
 #include <tuple>
@@ -30,6 +29,7 @@
 #include "bfar/detector/registry.hpp"
 #include "compiled_backends.hpp"
 #include "../counting_new.hpp"
+#include "../scoped_env.hpp"
 #include "same_bits.hpp"
 
 namespace bfar {
@@ -120,27 +120,10 @@ void expect_matches_detector(const DetectorConfig& config, const std::string& ba
   }
 }
 
-/// Sets or unsets BFAR_THREADS for one scope, restoring the previous value.
-class ThreadsVariable {
+/// BFAR_THREADS set (or unset: null) for one scope.
+class ThreadsVariable : public test::ScopedEnv {
  public:
-  explicit ThreadsVariable(const char* value) {
-    if (const char* old = std::getenv("BFAR_THREADS")) old_ = old;
-    if (value != nullptr)
-      ::setenv("BFAR_THREADS", value, 1);
-    else
-      ::unsetenv("BFAR_THREADS");
-  }
-  ~ThreadsVariable() {
-    if (old_)
-      ::setenv("BFAR_THREADS", old_->c_str(), 1);
-    else
-      ::unsetenv("BFAR_THREADS");
-  }
-  ThreadsVariable(const ThreadsVariable&) = delete;
-  ThreadsVariable& operator=(const ThreadsVariable&) = delete;
-
- private:
-  std::optional<std::string> old_;
+  explicit ThreadsVariable(const char* value) : ScopedEnv("BFAR_THREADS", value) {}
 };
 
 // --- parity, per backend and thread count -----------------------------------
