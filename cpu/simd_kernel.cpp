@@ -98,6 +98,7 @@ class SimdKernel final : public Kernel {
       // Every cell of the gate is written (0 or 1), so the scratch row needs no clearing.
       std::uint8_t* mask = request.mask ? out.mask.data() + a * scan.bins : row_mask_.data();
       const std::uint8_t* x = scan.row(a);
+      listed_ = {};
       if (maps) reference_row_u8(x, scan.bins, g0, g1, a, mask, out);
       else fast_row_u8(x, scan.bins, g0, g1, mask);
       emit(a, x, g0, g1, mask, out);
@@ -113,6 +114,7 @@ class SimdKernel final : public Kernel {
     for (std::size_t a = 0; a < scan.azimuths; ++a) {
       if (!scan.is_valid(a) || g0 >= g1) continue;
       std::uint8_t* mask = request.mask ? out.mask.data() + a * scan.bins : row_mask_.data();
+      listed_ = {};
       row.load(scan.row(a), scan.bins);
       row_f32(row, scan.bins, g0, g1, maps, a, mask, out);
       emit(a, scan.row(a), g0, g1, mask, out);
@@ -236,6 +238,7 @@ class SimdKernel final : public Kernel {
         done = ops_.line_screen_u16(x, p16_.data(), f0, f1, c_.train, c_.guard, stat_, *screen_,
                                     mask, undecided_.data(), &open);
         exact_cells_u8(x, undecided_.data(), open, mask);
+        if (!screen_->exact) listed_ = {f0, done, open};
         break;
       }
       case U8Path::rank8:
@@ -619,22 +622,43 @@ class SimdKernel final : public Kernel {
     return bits;
   }
 
+  // The points of the mask's set cells in [begin, end), written from w on;
+  // returns the end of what was written.
   template <class T>
-  void emit(std::size_t a, const T* x, std::size_t g0, std::size_t g1, const std::uint8_t* mask,
-            Detections& out) {
-    if (row_points_.size() < g1 - g0) row_points_.resize(g1 - g0);
-    Detection* const first = row_points_.data();
-    Detection* w = first;
-    const auto azimuth = static_cast<std::uint32_t>(a);
+  static Detection* put_marked(std::uint32_t azimuth, const T* x, const std::uint8_t* mask,
+                               std::size_t begin, std::size_t end, Detection* w) {
     const auto put = [&](std::size_t base, std::uint32_t bits) {
       for (; bits != 0; bits &= bits - 1) {
         const std::size_t bin = base + static_cast<std::size_t>(__builtin_ctz(bits));
         *w++ = {azimuth, static_cast<std::uint32_t>(bin), static_cast<float>(x[bin])};
       }
     };
-    std::size_t i = g0;
-    for (; i + 32 <= g1; i += 32) put(i, bits32(mask + i));
-    put(i, bits_of(mask + i, g1 - i));  // the last bins, fewer than 32
+    std::size_t i = begin;
+    for (; i + 32 <= end; i += 32) put(i, bits32(mask + i));
+    put(i, bits_of(mask + i, end - i));  // the last bins, fewer than 32
+    return w;
+  }
+
+  template <class T>
+  void emit(std::size_t a, const T* x, std::size_t g0, std::size_t g1, const std::uint8_t* mask,
+            Detections& out) {
+    if (row_points_.size() < g1 - g0) row_points_.resize(g1 - g0);
+    Detection* const first = row_points_.data();
+    const auto azimuth = static_cast<std::uint32_t>(a);
+    Detection* w;
+    if (listed_.end > listed_.begin) {
+      // The span's detections are the listed cells the exact test marked:
+      // each is written, and kept where its mask is 1 (no branch to mispredict).
+      w = put_marked(azimuth, x, mask, g0, listed_.begin, first);
+      for (std::size_t k = 0; k < listed_.count; ++k) {
+        const std::uint32_t bin = undecided_[k];
+        *w = {azimuth, bin, static_cast<float>(x[bin])};
+        w += mask[bin];
+      }
+      w = put_marked(azimuth, x, mask, listed_.end, g1, w);
+    } else {
+      w = put_marked(azimuth, x, mask, g0, g1, first);
+    }
     out.points.insert(out.points.end(), first, w);
   }
 
@@ -664,6 +688,13 @@ class SimdKernel final : public Kernel {
   std::vector<double> mapped_, window_f64_;
   std::vector<std::size_t> candidates_;
   std::vector<Detection> row_points_;  ///< emit()'s scratch, a row of points
+  /// Where a row's line screen has no sure-detection side (amplitude and power
+  /// domains), its detections in [begin, end) are exactly the `count` cells
+  /// of undecided_ that the exact test marked, so emit() reads them from the
+  /// list rather than scanning that span of the mask. Empty: scan it all.
+  struct ListedSpan {
+    std::size_t begin = 0, end = 0, count = 0;
+  } listed_;
 };
 
 class SimdBackend final : public Backend {
