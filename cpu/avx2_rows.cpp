@@ -230,28 +230,41 @@ void histogram_at_least_u8(const std::uint8_t* x, std::size_t n, std::uint8_t lo
     if (x[i] >= low) ++histogram[x[i]];
 }
 
-// From the far end, 32 cells per compare: the equal cells of a block are
-// its movemask's bits, marked from the highest down. (The 8-cell SWAR scan
-// it replaced crossed most of the row when the ties of the k-th value lay
-// near the sensor: half of k-strongest's time.)
-void mark_last_equal_u8(const std::uint8_t* x, std::size_t n, std::uint8_t value,
-                        std::size_t needed, std::uint8_t* mask) {
-  const __m256i v = _mm256_set1_epi8(static_cast<char>(value));
+// From the far end, 32 cells per compare: a block's mask is its cells >= tau
+// while every tie in it is still needed, its cells > tau once none is, and in
+// the one block where the ties run out, the cells > tau and the needed ties,
+// marked from the highest down. (An 8-cell SWAR scan for the ties, replaced
+// earlier, crossed most of the row when they lay near the sensor: half of
+// k-strongest's time.)
+void mark_strongest_u8(const std::uint8_t* x, std::size_t n, std::uint8_t tau, std::size_t needed,
+                       std::uint8_t* mask) {
+  const __m256i t = _mm256_set1_epi8(static_cast<char>(tau));
+  const __m256i one = _mm256_set1_epi8(1);
   std::size_t end = n, marked = 0;
-  for (; end >= 32 && marked < needed; end -= 32) {
-    auto bits = static_cast<std::uint32_t>(
-        _mm256_movemask_epi8(_mm256_cmpeq_epi8(load8(x + end - 32), v)));
-    for (; bits != 0 && marked < needed; ++marked) {
-      const int top = 31 - __builtin_clz(bits);
-      mask[end - 32 + static_cast<std::size_t>(top)] = 1;
-      bits &= ~(1u << top);
+  for (; end >= 32; end -= 32) {
+    const __m256i v = load8(x + end - 32);
+    const __m256i eq = _mm256_cmpeq_epi8(v, t);
+    const __m256i ge = _mm256_cmpeq_epi8(_mm256_max_epu8(v, t), v);
+    std::uint8_t* const out = mask + end - 32;
+    auto ties = static_cast<std::uint32_t>(_mm256_movemask_epi8(eq));
+    const auto count = static_cast<std::size_t>(__builtin_popcount(ties));
+    if (marked + count <= needed) {  // every tie here is needed (or there are none)
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out), _mm256_and_si256(ge, one));
+      marked += count;
+      continue;
+    }
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out), _mm256_and_si256(_mm256_andnot_si256(eq, ge), one));
+    for (; marked < needed; ++marked) {
+      const int top = 31 - __builtin_clz(ties);
+      out[top] = 1;
+      ties &= ~(1u << top);
     }
   }
-  for (; end > 0 && marked < needed; --end) {
-    if (x[end - 1] == value) {
-      mask[end - 1] = 1;
-      ++marked;
-    }
+  for (; end > 0; --end) {
+    const std::uint8_t v = x[end - 1];
+    const bool tie = v == tau && marked < needed;
+    marked += tie;
+    mask[end - 1] = static_cast<std::uint8_t>(v > tau || tie);
   }
 }
 
@@ -652,7 +665,7 @@ const RowOps& avx2_row_ops() {
   static const RowOps ops{prefix_u16,   limit_test_u16,  prefix_u64,     limit_test_u64,
                           rank_test_u8, rank_edge_u8,    direct_test_f64, line_screen_u16,
                           /*screen_prefix_u16=*/nullptr,
-                          histogram_at_least_u8,           mark_last_equal_u8,
+                          histogram_at_least_u8,           mark_strongest_u8,
                           /*screen_raw=*/true};
   return ops;
 }

@@ -448,7 +448,7 @@ std::size_t direct_test_f64(const double* v, std::size_t lo, std::size_t hi, int
 
 }  // namespace
 
-// k-strongest's histogram is AVX2's: on a Skylake-SP Xeon its 64-lane loop
+// k-strongest's histogram and mask are AVX2's: on a Skylake-SP Xeon its 64-lane loop
 // took 1.40x AVX2's time on the real Oxford clip (`bfar bench --input`: 3.10
 // against 2.21 ms a scan) and 1.3x on the benchmark's scans (least times 2.11
 // against 1.65). The line screen of the amplitude and power domains is this
@@ -462,12 +462,12 @@ const RowOps& avx512_row_ops(Avx512Screen screen) {
                            rank_test_u8, rank_edge_u8,   direct_test_f64, line_screen_u16,
                            /*screen_prefix_u16=*/nullptr,
                            avx2_row_ops().histogram_at_least_u8,
-                           avx2_row_ops().mark_last_equal_u8, /*screen_raw=*/false};
+                           avx2_row_ops().mark_strongest_u8, /*screen_raw=*/false};
   static const RowOps narrow{prefix_u16,   limit_test_u16, prefix_u64,      limit_test_u64,
                              rank_test_u8, rank_edge_u8,   direct_test_f64, avx2_row_ops().line_screen_u16,
                              /*screen_prefix_u16=*/avx2_row_ops().prefix_u16,
                              avx2_row_ops().histogram_at_least_u8,
-                             avx2_row_ops().mark_last_equal_u8, /*screen_raw=*/false};
+                             avx2_row_ops().mark_strongest_u8, /*screen_raw=*/false};
   return screen == Avx512Screen::wide ? wide : narrow;
 }
 

@@ -121,11 +121,11 @@ struct RowOps {
   void (*histogram_at_least_u8)(const std::uint8_t* x, std::size_t n, std::uint8_t low,
                                 std::uint32_t* histogram);
 
-  /// k-strongest's ties: sets mask[i] = 1 for the last `needed` cells i < n
-  /// (from the far end) with x[i] == value, or all of them where there are
-  /// fewer.
-  void (*mark_last_equal_u8)(const std::uint8_t* x, std::size_t n, std::uint8_t value,
-                             std::size_t needed, std::uint8_t* mask);
+  /// k-strongest's mask, given its k-th value tau: mask[i] = 1 for every
+  /// i < n with x[i] > tau and for the last `needed` cells (from the far end)
+  /// with x[i] == tau, or all of those where there are fewer; 0 elsewhere.
+  void (*mark_strongest_u8)(const std::uint8_t* x, std::size_t n, std::uint8_t tau,
+                            std::size_t needed, std::uint8_t* mask);
 
   /// Whether the raw domain takes line_screen_u16 rather than limit_test_u16:
   /// where the ISA has no fast 256-entry lookup (AVX2). AVX-512's permutes

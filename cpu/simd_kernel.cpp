@@ -530,27 +530,39 @@ class SimdKernel final : public Kernel {
   // and the farthest cells equal to it — the oracle's order (value, then the
   // farther bin), without sorting. Candidates (x >= lowest) are a few
   // percent of a Navtech row, so the ISA's histogram_at_least_u8 visits only
-  // them, and its mark_last_equal_u8 finds the ties from the far end.
-  BFAR_VECTOR_LOOPS void kstrongest_u8(const std::uint8_t* x, std::size_t g0, std::size_t g1,
-                                       std::uint8_t* mask) {
+  // them, and its mark_strongest_u8 writes the mask with the ties from the
+  // far end. tau is searched from the top 16 values at a time, then one at a
+  // time in the group that holds it (a Navtech row's tau lies some 150 values
+  // below 255). Only entries >= lowest are ever counted, so only those are
+  // cleared.
+  void kstrongest_u8(const std::uint8_t* x, std::size_t g0, std::size_t g1, std::uint8_t* mask) {
     const int lowest = kstrongest_lowest_;  // smallest x with v(x) >= z_min
-    std::array<std::uint32_t, 256> histogram{};
-    if (lowest <= 255) {
-      ops_.histogram_at_least_u8(x + g0, g1 - g0, static_cast<std::uint8_t>(lowest),
-                                 histogram.data());
+    if (lowest > 255) {  // no candidate
+      std::fill(mask + g0, mask + g1, std::uint8_t{0});
+      return;
     }
+    std::uint32_t* const histogram = histogram_.data();
+    std::fill(histogram + lowest, histogram + 256, 0u);
+    ops_.histogram_at_least_u8(x + g0, g1 - g0, static_cast<std::uint8_t>(lowest), histogram);
     const std::uint32_t k = static_cast<std::uint32_t>(c_.k);
     std::uint32_t above = 0;  // candidates greater than v
-    for (int v = 255; v >= lowest; --v) {
+    int v = 255;
+    for (; v - 15 >= lowest; v -= 16) {
+      std::uint32_t group = 0;
+      for (int j = v - 15; j <= v; ++j) group += histogram[j];
+      if (above + group >= k) break;
+      above += group;
+    }
+    for (; v >= lowest; --v) {
       if (above + histogram[v] >= k) {
-        const auto tau = static_cast<std::uint8_t>(v);
-        for (std::size_t c = g0; c < g1; ++c) mask[c] = x[c] > tau;
-        ops_.mark_last_equal_u8(x + g0, g1 - g0, tau, k - above, mask + g0);
+        ops_.mark_strongest_u8(x + g0, g1 - g0, static_cast<std::uint8_t>(v), k - above, mask + g0);
         return;
       }
       above += histogram[v];
     }
-    for (std::size_t c = g0; c < g1; ++c) mask[c] = x[c] >= lowest;  // fewer than k candidates
+    // Fewer than k candidates: all of them, x > lowest - 1 (every cell where lowest is 0).
+    if (lowest == 0) std::fill(mask + g0, mask + g1, std::uint8_t{1});
+    else ops_.mark_strongest_u8(x + g0, g1 - g0, static_cast<std::uint8_t>(lowest - 1), 0, mask + g0);
   }
 
   // ---- float rows --------------------------------------------------------------
@@ -680,6 +692,7 @@ class SimdKernel final : public Kernel {
   int rank_ = 1, never_max_ = -1, level_min_ = 256, kstrongest_lowest_ = 256;
   // Scratch, sized on first use.
   std::vector<std::uint16_t> p16_;
+  std::array<std::uint32_t, 256> histogram_{};  ///< kstrongest_u8's, entries >= lowest in use
   std::vector<std::uint32_t> undecided_;
   std::vector<std::uint64_t> p64_;
   std::vector<std::uint8_t> row_mask_, window_u8_;

@@ -156,7 +156,7 @@ TEST_P(BackendParity, FullSizeScansForEveryEstimator) {
 }
 
 // k-strongest on Oxford-size rows, where the ties of the k-th value are
-// found from the far end (the ISAs' mark_last_equal_u8): Navtech-like rows,
+// found from the far end (the ISAs' mark_strongest_u8): Navtech-like rows,
 // rows of four values (ties by the thousand, the k-th value's anywhere in
 // the row), range gates whose ends are not multiples of a vector, and k
 // from 1 to more than the candidates.
@@ -165,7 +165,7 @@ TEST_P(BackendParity, KStrongestTiesOnFullRows) {
   const ScanU8 ties = test::random_u8(12, 3768, 22, 58, 61);
   for (const ScanU8* scan : {&navtech, &ties})
     for (const int k : {1, 40, 333, 5000})
-      for (const double z_min : {0.0, 60.0})
+      for (const double z_min : {0.0, 60.0, 60.5})
         for (const double max_range : {0.0, 97.3}) {
           DetectorConfig c;
           c.detector = DetectorKind::kstrongest;
