@@ -2,6 +2,8 @@
 // on plain pointers, nothing templated from the standard library.
 #include <immintrin.h>
 
+#include <cstring>
+
 #include "bfar/cpu/row_ops.hpp"
 
 #pragma GCC push_options
@@ -661,11 +663,91 @@ std::size_t limit_test_u64(const std::uint8_t* x, const std::uint64_t* p, std::s
 
 }  // namespace
 
+// TM's screen (row_ops.hpp), four 64-bit lanes per step: unsigned compares
+// by less_u64, dropped[] and limit[] gathered by byte.
+std::size_t trimmed_screen_u64(const std::uint8_t* x, const std::uint64_t* p, const std::uint8_t* side_max,
+                               const std::uint8_t* side_min, std::size_t lo, std::size_t hi, int train,
+                               int guard, const std::uint64_t* dropped, const std::uint64_t* limit,
+                               std::uint8_t* mask, std::uint32_t* undecided, std::size_t* count) {
+  const std::size_t t = static_cast<std::size_t>(train), g = static_cast<std::size_t>(guard);
+  const auto load = [p](std::size_t k) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + k)); };
+  const auto bytes = [](const std::uint8_t* b) {  // four bytes into the low lane
+    int word;
+    std::memcpy(&word, b, sizeof word);
+    return _mm_cvtsi32_si128(word);
+  };
+  std::size_t n = *count, done = lo, i = lo;
+  for (; i < hi; i += 4) {
+    if (i + 4 > hi) {  // one overlapping vector instead of a scalar tail
+      if (hi - lo < 4) break;
+      i = hi - 4;
+    }
+    const std::size_t left = i - g - t, right = i + g + 1;
+    const __m256i total = _mm256_add_epi64(_mm256_sub_epi64(load(left + t), load(left)),
+                                           _mm256_sub_epi64(load(right + t), load(right)));
+    const __m128i top = _mm_cvtepu8_epi32(_mm_max_epu8(bytes(side_max + left), bytes(side_max + right)));
+    const __m128i bottom = _mm_cvtepu8_epi32(_mm_min_epu8(bytes(side_min + left), bytes(side_min + right)));
+    const auto table = reinterpret_cast<const long long*>(dropped);
+    const __m256i most = _mm256_i32gather_epi64(table, top, 8);
+    const __m256i least = _mm256_i32gather_epi64(table, bottom, 8);
+    const __m256i lim = _mm256_i32gather_epi64(reinterpret_cast<const long long*>(limit),
+                                               _mm_cvtepu8_epi32(bytes(x + i)), 8);
+    // total - most where total > most, else 0; then rejected: low >= lim.
+    const __m256i above = less_u64(most, total);
+    const __m256i diff = _mm256_and_si256(above, _mm256_sub_epi64(total, most));
+    const __m256i rejected = _mm256_xor_si256(less_u64(diff, lim), _mm256_set1_epi64x(-1));
+    const __m256i sure = _mm256_andnot_si256(rejected, less_u64(_mm256_sub_epi64(total, least), lim));
+    const auto rej_bits = static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(rejected)));
+    const auto sure_bits = static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(sure)));
+    for (unsigned k = 0; k < 4; ++k) mask[i + k] = static_cast<std::uint8_t>((sure_bits >> k) & 1u);
+    unsigned open = ~(rej_bits | sure_bits) & 0xFu;
+    if (done > i) open &= ~((1u << (done - i)) - 1u);  // cells an overlapping step repeats
+    for (; open != 0; open &= open - 1)
+      undecided[n++] = static_cast<std::uint32_t>(i + static_cast<std::size_t>(__builtin_ctz(open)));
+    done = i + 4;
+  }
+  *count = n;
+  return i;
+}
+
+// Window extremes by doubling (row_ops.hpp): after the pass of span s, high[j]
+// is the max of x[j .. j + 2s); with P the largest power of two <= t, the
+// t-cell max is that of two overlapping P-cell windows, high[j] and
+// high[j + t - P]. Each pass works in place upwards, reading both operands
+// of a vector before it stores (the second lies ahead of what is written).
+void window_extremes_u8(const std::uint8_t* x, std::size_t n, std::size_t t, std::uint8_t* high,
+                        std::uint8_t* low) {
+  if (t == 0 || n < t) return;
+  std::memcpy(high, x, n);
+  std::memcpy(low, x, n);
+  std::size_t span = 1, valid = n;  // high[j], low[j] hold the extremes of x[j .. j + span) for j < valid
+  const auto pass = [&](std::size_t s, std::size_t step_valid) {  // [j, j + s) and [j + s, ...) joined
+    std::size_t j = 0;
+    for (; j + 32 <= step_valid; j += 32) {
+      const __m256i h = _mm256_max_epu8(load8(high + j), load8(high + j + s));
+      const __m256i l = _mm256_min_epu8(load8(low + j), load8(low + j + s));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(high + j), h);
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(low + j), l);
+    }
+    for (; j < step_valid; ++j) {
+      high[j] = high[j] > high[j + s] ? high[j] : high[j + s];
+      low[j] = low[j] < low[j + s] ? low[j] : low[j + s];
+    }
+  };
+  while (2 * span <= t) {
+    valid -= span;  // a window of 2 * span cells must fit
+    pass(span, valid);
+    span *= 2;
+  }
+  if (span < t) pass(t - span, n - t + 1);  // two overlapping windows of span cells
+}
+
 const RowOps& avx2_row_ops() {
   static const RowOps ops{prefix_u16,   limit_test_u16,  prefix_u64,     limit_test_u64,
                           rank_test_u8, rank_edge_u8,    direct_test_f64, line_screen_u16,
-                          /*screen_prefix_u16=*/nullptr,
-                          histogram_at_least_u8,           mark_strongest_u8,
+                          /*screen_prefix_u16=*/nullptr,   trimmed_screen_u64,
+                          window_extremes_u8,              histogram_at_least_u8,
+                          mark_strongest_u8,
                           /*screen_raw=*/true};
   return ops;
 }

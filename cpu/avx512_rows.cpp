@@ -250,6 +250,45 @@ std::size_t limit_test_u64(const std::uint8_t* x, const std::uint64_t* p, std::s
   });
 }
 
+// TM's screen (row_ops.hpp), eight 64-bit lanes per step: the window totals
+// from the prefix sums, dropped[] and limit[] gathered by byte.
+std::size_t trimmed_screen_u64(const std::uint8_t* x, const std::uint64_t* p, const std::uint8_t* side_max,
+                               const std::uint8_t* side_min, std::size_t lo, std::size_t hi, int train,
+                               int guard, const std::uint64_t* dropped, const std::uint64_t* limit,
+                               std::uint8_t* mask, std::uint32_t* undecided, std::size_t* count) {
+  const std::size_t t = static_cast<std::size_t>(train), g = static_cast<std::size_t>(guard);
+  const __m512i one = _mm512_set1_epi64(1);
+  const auto bytes = [](const std::uint8_t* b) { return _mm_loadl_epi64(reinterpret_cast<const __m128i*>(b)); };
+  std::size_t n = *count, done = lo, i = lo;
+  for (; i < hi; i += 8) {
+    if (i + 8 > hi) {  // one overlapping vector instead of a scalar tail
+      if (hi - lo < 8) break;
+      i = hi - 8;
+    }
+    const std::size_t left = i - g - t, right = i + g + 1;
+    const __m512i total = _mm512_add_epi64(
+        _mm512_sub_epi64(_mm512_loadu_si512(p + left + t), _mm512_loadu_si512(p + left)),
+        _mm512_sub_epi64(_mm512_loadu_si512(p + right + t), _mm512_loadu_si512(p + right)));
+    const __m256i top = _mm256_cvtepu8_epi32(_mm_max_epu8(bytes(side_max + left), bytes(side_max + right)));
+    const __m256i bottom = _mm256_cvtepu8_epi32(_mm_min_epu8(bytes(side_min + left), bytes(side_min + right)));
+    const __m512i most = _mm512_i32gather_epi64(top, dropped, 8);
+    const __m512i least = _mm512_i32gather_epi64(bottom, dropped, 8);
+    const __m512i lim = _mm512_i32gather_epi64(_mm256_cvtepu8_epi32(bytes(x + i)), limit, 8);
+    const __m512i low = _mm512_sub_epi64(_mm512_max_epu64(total, most), most);  // total - most, or 0
+    const __mmask8 rejected = _mm512_cmpge_epu64_mask(low, lim);
+    const __mmask8 sure = _mm512_mask_cmplt_epu64_mask(static_cast<__mmask8>(~rejected),
+                                                       _mm512_sub_epi64(total, least), lim);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(mask + i), _mm512_cvtepi64_epi8(_mm512_maskz_mov_epi64(sure, one)));
+    unsigned open = static_cast<unsigned>(static_cast<__mmask8>(~(rejected | sure)));
+    if (done > i) open &= ~((1u << (done - i)) - 1u);  // cells an overlapping step repeats
+    for (; open != 0; open &= open - 1)
+      undecided[n++] = static_cast<std::uint32_t>(i + static_cast<std::size_t>(__builtin_ctz(open)));
+    done = i + 8;
+  }
+  *count = n;
+  return i;
+}
+
 // q[x] for 64 byte lanes: sixteen in-lane 16-entry shuffles, one per high nibble.
 struct Q256 {
   __m512i t[16];
@@ -448,7 +487,7 @@ std::size_t direct_test_f64(const double* v, std::size_t lo, std::size_t hi, int
 
 }  // namespace
 
-// k-strongest's histogram and mask are AVX2's: on a Skylake-SP Xeon its 64-lane loop
+// TM's window extremes, and k-strongest's histogram and mask, are AVX2's: on a Skylake-SP Xeon its 64-lane loop
 // took 1.40x AVX2's time on the real Oxford clip (`bfar bench --input`: 3.10
 // against 2.21 ms a scan) and 1.3x on the benchmark's scans (least times 2.11
 // against 1.65). The line screen of the amplitude and power domains is this
@@ -460,12 +499,14 @@ std::size_t direct_test_f64(const double* v, std::size_t lo, std::size_t hi, int
 const RowOps& avx512_row_ops(Avx512Screen screen) {
   static const RowOps wide{prefix_u16,   limit_test_u16, prefix_u64,      limit_test_u64,
                            rank_test_u8, rank_edge_u8,   direct_test_f64, line_screen_u16,
-                           /*screen_prefix_u16=*/nullptr,
+                           /*screen_prefix_u16=*/nullptr, trimmed_screen_u64,
+                           avx2_row_ops().window_extremes_u8,
                            avx2_row_ops().histogram_at_least_u8,
                            avx2_row_ops().mark_strongest_u8, /*screen_raw=*/false};
   static const RowOps narrow{prefix_u16,   limit_test_u16, prefix_u64,      limit_test_u64,
                              rank_test_u8, rank_edge_u8,   direct_test_f64, avx2_row_ops().line_screen_u16,
-                             /*screen_prefix_u16=*/avx2_row_ops().prefix_u16,
+                             /*screen_prefix_u16=*/avx2_row_ops().prefix_u16, trimmed_screen_u64,
+                             avx2_row_ops().window_extremes_u8,
                              avx2_row_ops().histogram_at_least_u8,
                              avx2_row_ops().mark_strongest_u8, /*screen_raw=*/false};
   return screen == Avx512Screen::wide ? wide : narrow;

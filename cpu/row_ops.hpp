@@ -116,6 +116,29 @@ struct RowOps {
   /// AVX2's). Null: prefix_u16.
   void (*screen_prefix_u16)(const std::uint8_t* x, std::size_t n, std::uint16_t* p);
 
+  /// TM's screen on full windows (simd_kernel.cpp, trimmed_cells_u8), for i
+  /// in [lo, hi): with total the window's exact sum from p (prefix_u64, both
+  /// sides), M and m the larger of side_max and the smaller of side_min at
+  /// the two sides' first cells (the extremes of each side's t cells), and
+  /// L = limit[x[i]]:
+  ///   * mask[i] = 0 where total - dropped[M] (0 if that is negative) >= L,
+  ///   * else mask[i] = 1 where total - dropped[m] < L (modulo 2^64),
+  ///   * else mask[i] = 0 and i is appended to `undecided` (ascending, each once;
+  ///     room for hi - lo) and counted in `*undecided_count`.
+  /// `dropped` and `limit` have 256 entries. Null where an ISA lacks it.
+  std::size_t (*trimmed_screen_u64)(const std::uint8_t* x, const std::uint64_t* p,
+                                    const std::uint8_t* side_max, const std::uint8_t* side_min,
+                                    std::size_t lo, std::size_t hi, int train, int guard,
+                                    const std::uint64_t* dropped, const std::uint64_t* limit,
+                                    std::uint8_t* mask, std::uint32_t* undecided,
+                                    std::size_t* undecided_count);
+
+  /// The extremes of every t-cell window (t >= 1): high[j] = max and low[j] =
+  /// min of x[j .. j + t) for every j with j + t <= n (entries beyond are
+  /// unspecified; both have room for n). Null where an ISA lacks it.
+  void (*window_extremes_u8)(const std::uint8_t* x, std::size_t n, std::size_t t, std::uint8_t* high,
+                             std::uint8_t* low);
+
   /// k-strongest's histogram: ++histogram[x[i]] for every i < n with x[i] >=
   /// low (256 entries).
   void (*histogram_at_least_u8)(const std::uint8_t* x, std::size_t n, std::uint8_t low,

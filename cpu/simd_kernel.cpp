@@ -417,10 +417,23 @@ class SimdKernel final : public Kernel {
     for (auto* v : {&side_max_, &side_min_, &scan_forward_, &scan_backward_}) v->resize(bins);
     const auto larger = [](std::uint8_t a, std::uint8_t b) { return std::max(a, b); };
     const auto smaller = [](std::uint8_t a, std::uint8_t b) { return std::min(a, b); };
-    sliding_extreme(x, bins, t, larger, scan_forward_.data(), scan_backward_.data(), side_max_.data());
-    sliding_extreme(x, bins, t, smaller, scan_forward_.data(), scan_backward_.data(), side_min_.data());
+    if (ops_.window_extremes_u8 != nullptr) {
+      ops_.window_extremes_u8(x, bins, t, side_max_.data(), side_min_.data());
+    } else {
+      sliding_extreme(x, bins, t, larger, scan_forward_.data(), scan_backward_.data(), side_max_.data());
+      sliding_extreme(x, bins, t, smaller, scan_forward_.data(), scan_backward_.data(), side_min_.data());
+    }
     const std::uint64_t dropped = std::uint64_t{lo} + hi;
-    for (std::size_t i = f0; i < f1; ++i) {
+    std::size_t i = f0;
+    if (ops_.trimmed_screen_u64 != nullptr) {  // the same screen in the ISA's vectors
+      for (std::size_t v = 0; v < 256; ++v) dropped_fixed_[v] = dropped * fixed[v];
+      undecided_.resize(bins);
+      std::size_t open = 0;
+      i = ops_.trimmed_screen_u64(x, p, side_max_.data(), side_min_.data(), f0, f1, c_.train, c_.guard,
+                                  dropped_fixed_.data(), limit64_.data(), mask, undecided_.data(), &open);
+      trimmed_undecided_u8(x, p, undecided_.data(), open, lo, hi, mask);
+    }
+    for (; i < f1; ++i) {
       const std::size_t left = i - g - t, right = i + g + 1;
       const std::uint64_t total = (p[left + t] - p[left]) + (p[right + t] - p[right]);
       const std::uint64_t most = dropped * fixed[std::max(side_max_[left], side_max_[right])];
@@ -435,6 +448,38 @@ class SimdKernel final : public Kernel {
       }
     }
     return f1;
+  }
+
+  // The screen's undecided TM cells (ascending, full windows): S from the
+  // window's histogram, moved from the previous cell's a cell at a time
+  // when that is closer than a side (undecided cells come in runs), built
+  // afresh otherwise; the histogram is left empty. Totals from p (prefix_u64).
+  void trimmed_undecided_u8(const std::uint8_t* x, const std::uint64_t* p, const std::uint32_t* cells,
+                            std::size_t n, std::uint32_t lo, std::uint32_t hi, std::uint8_t* mask) {
+    const std::size_t t = static_cast<std::size_t>(c_.train), g = static_cast<std::size_t>(c_.guard);
+    const auto window = [&](std::size_t c, auto op) {
+      for (std::size_t j = c - g - t; j < c - g; ++j) op(x[j]);
+      for (std::size_t j = c + g + 1; j <= c + g + t; ++j) op(x[j]);
+    };
+    const auto insert = [this](std::uint8_t v) { trimmed_.insert(v); };
+    const auto erase = [this](std::uint8_t v) { trimmed_.erase(v); };
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t c = cells[k];
+      if (k > 0 && c - cells[k - 1] < t) {
+        for (std::size_t j = cells[k - 1]; j < c; ++j) {  // both sides move one cell right
+          trimmed_.erase(x[j - g - t]);
+          trimmed_.insert(x[j - g]);
+          trimmed_.erase(x[j + g + 1]);
+          trimmed_.insert(x[j + g + t + 1]);
+        }
+      } else {
+        if (k > 0) window(cells[k - 1], erase);
+        window(c, insert);
+      }
+      const std::uint64_t total = (p[c - g] - p[c - g - t]) + (p[c + g + t + 1] - p[c + g + 1]);
+      mask[c] = trimmed_.trimmed(total, lo, hi) < limit64_[x[c]];
+    }
+    if (n > 0) window(cells[n - 1], erase);
   }
 
   // TM cell by cell with the trims of each (truncated) window: the
@@ -693,6 +738,7 @@ class SimdKernel final : public Kernel {
   // Scratch, sized on first use.
   std::vector<std::uint16_t> p16_;
   std::array<std::uint32_t, 256> histogram_{};  ///< kstrongest_u8's, entries >= lowest in use
+  std::array<std::uint64_t, 256> dropped_fixed_{};  ///< trimmed_cells_u8's (lo + hi) * fixed[v]
   std::vector<std::uint32_t> undecided_;
   std::vector<std::uint64_t> p64_;
   std::vector<std::uint8_t> row_mask_, window_u8_;

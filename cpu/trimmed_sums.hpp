@@ -29,6 +29,18 @@ class TrimmedSums {
   /// An empty histogram over the fixed-point values `fixed[0..255]`.
   explicit TrimmedSums(const std::uint64_t* fixed) noexcept : fixed_(fixed) {}
 
+  /// The histogram as a running window, for windows that move a cell at a
+  /// time (undecided cells come in runs): insert() and erase() one cell,
+  /// trimmed() the sum without the lo smallest and hi largest, given the
+  /// window's total. Erase every cell inserted before operator() is used.
+  void insert(std::uint8_t v) noexcept { add(v); }
+  void erase(std::uint8_t v) noexcept {
+    if (--counts_[v] == 0) occupied_[v >> 6] &= ~(std::uint64_t{1} << (v & 63u));
+  }
+  std::uint64_t trimmed(std::uint64_t total, std::uint32_t lo, std::uint32_t hi) const noexcept {
+    return total - lowest(lo) - highest(hi);
+  }
+
   /// Sum of fixed[] over the window made of the cells `left` and `right`,
   /// without its `lo` smallest and `hi` largest cells. The histogram is
   /// empty again afterwards (only the counts these cells touched are reset).

@@ -162,6 +162,34 @@ TEST_P(PrefixSumsRowOp, AreTheModularSumsForEveryLength) {
   }
 }
 
+// TM's window extremes: high[j] / low[j] are the max / min of x[j .. j + t)
+// for every window that fits, for spans that are and are not powers of two,
+// windows as long as the row, and rows shorter than a vector.
+class WindowExtremesRowOp : public LineScreenRowOp {};
+
+TEST_P(WindowExtremesRowOp, AreEveryWindowsMaxAndMin) {
+  const RowOps& ops = GetParam().ops();
+  ASSERT_NE(ops.window_extremes_u8, nullptr);
+  std::mt19937_64 rng(29);
+  for (const std::size_t n : {1, 7, 31, 32, 33, 100, 3768})
+    for (std::size_t t = 1; t <= std::min<std::size_t>(n, 70); ++t) {
+      const std::vector<std::uint8_t> x = test_row(rng, n);
+      std::vector<std::uint8_t> high(n), low(n);
+      ops.window_extremes_u8(x.data(), n, t, high.data(), low.data());
+      for (std::size_t j = 0; j + t <= n; ++j) {
+        const auto [lo, hi] = std::minmax_element(x.begin() + static_cast<long>(j), x.begin() + static_cast<long>(j + t));
+        ASSERT_EQ(high[j], *hi) << GetParam().name << " n " << n << " t " << t << " j " << j;
+        ASSERT_EQ(low[j], *lo) << GetParam().name << " n " << n << " t " << t << " j " << j;
+      }
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Isas, WindowExtremesRowOp,
+                         testing::Values(Isa{"avx2", cpu_supports_avx2, avx2_row_ops},
+                                         Isa{"avx512_wide", cpu_supports_avx512, avx512_wide},
+                                         Isa{"avx512_avx2screen", cpu_supports_avx512, avx512_narrow}),
+                         [](const testing::TestParamInfo<Isa>& param) { return std::string(param.param.name); });
+
 INSTANTIATE_TEST_SUITE_P(Isas, PrefixSumsRowOp,
                          testing::Values(Isa{"avx2", cpu_supports_avx2, avx2_row_ops},
                                          Isa{"avx512_wide", cpu_supports_avx512, avx512_wide},
