@@ -2,6 +2,7 @@
 // and which backend is active (BFAR_BACKEND or the best supported).
 #include <iostream>
 #include <memory>
+#include <string>
 #include <nlohmann/json.hpp>
 
 #include "bfar/apps/commands.hpp"
@@ -42,9 +43,13 @@ void add_backends_command(CLI::App& app) {
       std::cout << out.dump(2) << "\n";
       return;
     }
+    // The whole table first: a description that throws (a bad BFAR_AVX512_SCREEN)
+    // leaves no half-printed line.
+    std::string table;
     for (const Backend* b : compiled_backends())
-      std::cout << (b == &active ? "* " : "  ") << b->name()
-                << (b->supported() ? "" : " (not supported here)") << "  " << b->describe() << "\n";
+      table += std::string(b == &active ? "* " : "  ") + std::string(b->name()) +
+               (b->supported() ? "" : " (not supported here)") + "  " + b->describe() + "\n";
+    std::cout << table;
   });
 }
 

@@ -580,7 +580,8 @@ class SimdKernel final : public Kernel {
   // time in the group that holds it (a Navtech row's tau lies some 150 values
   // below 255). Only entries >= lowest are ever counted, so only those are
   // cleared.
-  void kstrongest_u8(const std::uint8_t* x, std::size_t g0, std::size_t g1, std::uint8_t* mask) {
+  BFAR_VECTOR_LOOPS void kstrongest_u8(const std::uint8_t* x, std::size_t g0, std::size_t g1,
+                                       std::uint8_t* mask) {
     const int lowest = kstrongest_lowest_;  // smallest x with v(x) >= z_min
     if (lowest > 255) {  // no candidate
       std::fill(mask + g0, mask + g1, std::uint8_t{0});

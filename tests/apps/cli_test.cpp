@@ -241,6 +241,22 @@ TEST(Cli, UnknownForcedBackendIsAnError) {
   EXPECT_NE(r.err.find("BFAR_BACKEND: unknown backend 'warp-drive'"), std::string::npos) << r.err;
 }
 
+// Only where the AVX-512 backend runs here is its screen variable read: a
+// value that is not a width is one error line and prints no table.
+TEST(Cli, WrongAvx512ScreenWidthIsAnErrorWithoutAHalfTable) {
+  const auto compiled = bfar("backends --json").json()["compiled"];
+  const bool avx512 = std::any_of(compiled.begin(), compiled.end(), [](const auto& b) {
+    return b["name"] == "avx512" && b["supported"].template get<bool>();
+  });
+  if (!avx512) GTEST_SKIP() << "the avx512 backend is not supported here";
+  const Result r = bfar("backends", "BFAR_AVX512_SCREEN=wide");
+  EXPECT_NE(r.status, 0);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_EQ(r.err_lines(), 1) << r.err;
+  EXPECT_NE(r.err.find("BFAR_AVX512_SCREEN: 'wide'"), std::string::npos) << r.err;
+  EXPECT_NE(bfar("backends", "BFAR_AVX512_SCREEN=256").out.find("AVX2's float line screen"), std::string::npos);
+}
+
 TEST(Cli, PfaReproducesThePapersColumn) {
   // The paper's Pfa_ub for a = 1 is 9.5e-7 = 2^-20: sum convention, 10 cells per side.
   const Result r = bfar("pfa --estimator ca --train 10 --guard 2 --scale 1 --convention sum --json");
