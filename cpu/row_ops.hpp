@@ -135,7 +135,7 @@ struct RowOps {
 
   /// The extremes of every t-cell window (t >= 1): high[j] = max and low[j] =
   /// min of x[j .. j + t) for every j with j + t <= n (entries beyond are
-  /// unspecified; both have room for n). Null where an ISA lacks it.
+  /// unspecified; both have room for n).
   void (*window_extremes_u8)(const std::uint8_t* x, std::size_t n, std::size_t t, std::uint8_t* high,
                              std::uint8_t* low);
 

@@ -414,15 +414,9 @@ class SimdKernel final : public Kernel {
     ops_.prefix_u64(x, bins, fixed, p64_.data());
     const std::uint64_t* p = p64_.data();
     // Extremes of every t-cell side window [j, j + t).
-    for (auto* v : {&side_max_, &side_min_, &scan_forward_, &scan_backward_}) v->resize(bins);
-    const auto larger = [](std::uint8_t a, std::uint8_t b) { return std::max(a, b); };
-    const auto smaller = [](std::uint8_t a, std::uint8_t b) { return std::min(a, b); };
-    if (ops_.window_extremes_u8 != nullptr) {
-      ops_.window_extremes_u8(x, bins, t, side_max_.data(), side_min_.data());
-    } else {
-      sliding_extreme(x, bins, t, larger, scan_forward_.data(), scan_backward_.data(), side_max_.data());
-      sliding_extreme(x, bins, t, smaller, scan_forward_.data(), scan_backward_.data(), side_min_.data());
-    }
+    side_max_.resize(bins);
+    side_min_.resize(bins);
+    ops_.window_extremes_u8(x, bins, t, side_max_.data(), side_min_.data());
     const std::uint64_t dropped = std::uint64_t{lo} + hi;
     std::size_t i = f0;
     if (ops_.trimmed_screen_u64 != nullptr) {  // the same screen in the ISA's vectors
@@ -744,7 +738,7 @@ class SimdKernel final : public Kernel {
   std::vector<std::uint64_t> p64_;
   std::vector<std::uint8_t> row_mask_, window_u8_;
   TrimmedSums trimmed_{table_.fixed.data()};  // TM's undecided windows (no allocation)
-  std::vector<std::uint8_t> side_max_, side_min_, scan_forward_, scan_backward_;
+  std::vector<std::uint8_t> side_max_, side_min_;  ///< trimmed_cells_u8's window extremes
   std::vector<double> mapped_, window_f64_;
   std::vector<std::size_t> candidates_;
   std::vector<Detection> row_points_;  ///< emit()'s scratch, a row of points

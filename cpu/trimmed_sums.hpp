@@ -1,6 +1,7 @@
 // TrimmedSums: a uint8 window as a histogram, for the exact sums of TM (the
-// trimmed mean) without sorting the window; and sliding_extreme(), the window
-// minima and maxima that let the kernel skip most windows (simd_kernel.cpp).
+// trimmed mean) without sorting the window (simd_kernel.cpp; the window minima
+// and maxima that let the kernel skip most windows are the ISAs'
+// window_extremes_u8, row_ops.hpp).
 //
 // The reference sorts every window and adds the fixed-point values of the
 // sorted cells [lo, n - hi) (reference_rows.hpp, RowU8Cells::sorted_mean).
@@ -97,22 +98,5 @@ class TrimmedSums {
   std::array<std::uint32_t, 256> counts_{};
   std::array<std::uint64_t, 4> occupied_{};
 };
-
-/// out[j] = op of x[j .. j + t) for every j <= n - t (t >= 1): the window
-/// extremes in O(1) per cell (van Herk, Gil and Werman): per block of t cells
-/// a scan forwards and one backwards, then one op per window, which spans at
-/// most two blocks. forward and backward are n-cell scratch.
-template <class Op>
-void sliding_extreme(const std::uint8_t* x, std::size_t n, std::size_t t, Op op,
-                     std::uint8_t* forward, std::uint8_t* backward, std::uint8_t* out) noexcept {
-  for (std::size_t b = 0; b < n; b += t) {
-    const std::size_t e = std::min(n, b + t);
-    forward[b] = x[b];
-    for (std::size_t j = b + 1; j < e; ++j) forward[j] = op(forward[j - 1], x[j]);
-    backward[e - 1] = x[e - 1];
-    for (std::size_t j = e - 1; j-- > b;) backward[j] = op(backward[j + 1], x[j]);
-  }
-  for (std::size_t j = 0; j + t <= n; ++j) out[j] = op(backward[j], forward[j + t - 1]);
-}
 
 }  // namespace bfar::cpu

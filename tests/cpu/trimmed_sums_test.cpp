@@ -50,25 +50,5 @@ TEST(TrimmedSums, EqualsTheSumOfTheSortedMiddleWithTiesAndEveryTrim) {
   }
 }
 
-TEST(SlidingExtreme, IsTheMinimumAndMaximumOfEveryWindow) {
-  std::mt19937_64 rng(5);
-  for (const std::size_t n : {1u, 2u, 7u, 64u, 301u}) {
-    const auto x = random_cells(rng, n, 255);
-    std::vector<std::uint8_t> forward(n), backward(n), low(n), high(n);
-    for (std::size_t t = 1; t <= n; t += 1 + t / 4) {
-      sliding_extreme(x.data(), n, t, [](std::uint8_t a, std::uint8_t b) { return std::min(a, b); },
-                      forward.data(), backward.data(), low.data());
-      sliding_extreme(x.data(), n, t, [](std::uint8_t a, std::uint8_t b) { return std::max(a, b); },
-                      forward.data(), backward.data(), high.data());
-      for (std::size_t j = 0; j + t <= n; ++j) {
-        const auto first = x.begin() + static_cast<std::ptrdiff_t>(j);
-        const auto last = first + static_cast<std::ptrdiff_t>(t);
-        ASSERT_EQ(low[j], *std::min_element(first, last)) << "n " << n << ", t " << t << ", j " << j;
-        ASSERT_EQ(high[j], *std::max_element(first, last)) << "n " << n << ", t " << t << ", j " << j;
-      }
-    }
-  }
-}
-
 }  // namespace
 }  // namespace bfar::cpu
