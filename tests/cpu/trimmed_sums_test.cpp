@@ -1,6 +1,6 @@
-// TM's building blocks (cpu/trimmed_sums.hpp) against brute force: the
-// trimmed sum against sorting the window, the sliding extremes against a
-// scan of every window. The kernel's masks are checked against the oracle in
+// TM's histogram (cpu/trimmed_sums.hpp) against brute force: the trimmed sum
+// against sorting the window (the window extremes are the ISAs', checked in
+// row_ops_test.cpp). The kernel's masks are checked against the oracle in
 // backend_parity_test.cpp; these pin the pieces on their own.
 #include <gtest/gtest.h>
 
