@@ -661,8 +661,6 @@ std::size_t limit_test_u64(const std::uint8_t* x, const std::uint64_t* p, std::s
   });
 }
 
-}  // namespace
-
 // TM's screen (row_ops.hpp), four 64-bit lanes per step: unsigned compares
 // by less_u64, dropped[] and limit[] gathered by byte.
 std::size_t trimmed_screen_u64(const std::uint8_t* x, const std::uint64_t* p, const std::uint8_t* side_max,
@@ -741,6 +739,8 @@ void window_extremes_u8(const std::uint8_t* x, std::size_t n, std::size_t t, std
   }
   if (span < t) pass(t - span, n - t + 1);  // two overlapping windows of span cells
 }
+
+}  // namespace
 
 const RowOps& avx2_row_ops() {
   static const RowOps ops{prefix_u16,   limit_test_u16,  prefix_u64,     limit_test_u64,
