@@ -487,15 +487,16 @@ std::size_t direct_test_f64(const double* v, std::size_t lo, std::size_t hi, int
 
 }  // namespace
 
-// TM's window extremes, and k-strongest's histogram and mask, are AVX2's: on a Skylake-SP Xeon its 64-lane loop
-// took 1.40x AVX2's time on the real Oxford clip (`bfar bench --input`: 3.10
-// against 2.21 ms a scan) and 1.3x on the benchmark's scans (least times 2.11
-// against 1.65). The line screen of the amplitude and power domains is this
-// file's or AVX2's (with AVX2's prefix sums), by Avx512Screen: on that Xeon,
-// whose 512-bit float and permute work lowers the clock, this file's took
-// 1.29x AVX2's on bfar-paper (medians 3.74 against 2.89, interleaved); on an
-// AMD EPYC (Zen 5, full-width 512-bit units) 0.80x (bench/README.md). The raw
-// domain keeps this file's prefix sums and limit table either way.
+// TM's window extremes and k-strongest's histogram and mask are AVX2's: on a
+// Skylake-SP Xeon k-strongest's 64-lane histogram loop took 1.40x AVX2's time
+// on the real Oxford clip (`bfar bench --input`: 3.10 against 2.21 ms a scan)
+// and 1.3x on the benchmark's scans (least times 2.11 against 1.65). The line
+// screen of the amplitude and power domains is this file's or AVX2's (with
+// AVX2's prefix sums), by Avx512Screen: on that Xeon, whose 512-bit float and
+// permute work lowers the clock, this file's took 1.29x AVX2's on bfar-paper
+// (medians 3.74 against 2.89, interleaved); on an AMD EPYC (Zen 5, full-width
+// 512-bit units) 0.71x on the real clip (bench/README.md). The raw domain
+// keeps this file's prefix sums and limit table either way.
 const RowOps& avx512_row_ops(Avx512Screen screen) {
   static const RowOps wide{prefix_u16,   limit_test_u16, prefix_u64,      limit_test_u64,
                            rank_test_u8, rank_edge_u8,   direct_test_f64, line_screen_u16,
