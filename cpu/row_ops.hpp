@@ -125,7 +125,7 @@ struct RowOps {
   ///   * else mask[i] = 1 where total - dropped[m] < L (modulo 2^64),
   ///   * else mask[i] = 0 and i is appended to `undecided` (ascending, each once;
   ///     room for hi - lo) and counted in `*undecided_count`.
-  /// `dropped` and `limit` have 256 entries. Null where an ISA lacks it.
+  /// `dropped` and `limit` have 256 entries.
   std::size_t (*trimmed_screen_u64)(const std::uint8_t* x, const std::uint64_t* p,
                                     const std::uint8_t* side_max, const std::uint8_t* side_min,
                                     std::size_t lo, std::size_t hi, int train, int guard,

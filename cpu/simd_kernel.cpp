@@ -186,6 +186,8 @@ class SimdKernel final : public Kernel {
       case U8Path::trimmed: {  // full windows: the limits of a mean over the cells the trims keep
         const Estimator& full = estimators_.back();
         limit64_ = reference::mean_limits(c_, table_, c_.full_window_cells() - full.trim_lo - full.trim_hi);
+        const auto dropped = static_cast<std::uint64_t>(full.trim_lo + full.trim_hi);
+        for (std::size_t v = 0; v < 256; ++v) dropped_fixed_[v] = dropped * table_.fixed[v];
         break;
       }
       case U8Path::reference: break;
@@ -417,21 +419,17 @@ class SimdKernel final : public Kernel {
     side_max_.resize(bins);
     side_min_.resize(bins);
     ops_.window_extremes_u8(x, bins, t, side_max_.data(), side_min_.data());
-    const std::uint64_t dropped = std::uint64_t{lo} + hi;
-    std::size_t i = f0;
-    if (ops_.trimmed_screen_u64 != nullptr) {  // the same screen in the ISA's vectors
-      for (std::size_t v = 0; v < 256; ++v) dropped_fixed_[v] = dropped * fixed[v];
-      undecided_.resize(bins);
-      std::size_t open = 0;
-      i = ops_.trimmed_screen_u64(x, p, side_max_.data(), side_min_.data(), f0, f1, c_.train, c_.guard,
-                                  dropped_fixed_.data(), limit64_.data(), mask, undecided_.data(), &open);
-      trimmed_undecided_u8(x, p, undecided_.data(), open, lo, hi, mask);
-    }
-    for (; i < f1; ++i) {
+    undecided_.resize(bins);
+    std::size_t open = 0;
+    std::size_t i = ops_.trimmed_screen_u64(x, p, side_max_.data(), side_min_.data(), f0, f1, c_.train,
+                                            c_.guard, dropped_fixed_.data(), limit64_.data(), mask,
+                                            undecided_.data(), &open);
+    trimmed_undecided_u8(x, p, undecided_.data(), open, lo, hi, mask);
+    for (; i < f1; ++i) {  // a region narrower than the ISA's vector
       const std::size_t left = i - g - t, right = i + g + 1;
       const std::uint64_t total = (p[left + t] - p[left]) + (p[right + t] - p[right]);
-      const std::uint64_t most = dropped * fixed[std::max(side_max_[left], side_max_[right])];
-      const std::uint64_t least = dropped * fixed[std::min(side_min_[left], side_min_[right])];
+      const std::uint64_t most = dropped_fixed_[std::max(side_max_[left], side_max_[right])];
+      const std::uint64_t least = dropped_fixed_[std::min(side_min_[left], side_min_[right])];
       const std::uint64_t limit = limit64_[x[i]];  // a detection iff S < limit
       if ((total > most ? total - most : 0) >= limit) {
         mask[i] = 0;
@@ -733,7 +731,7 @@ class SimdKernel final : public Kernel {
   // Scratch, sized on first use.
   std::vector<std::uint16_t> p16_;
   std::array<std::uint32_t, 256> histogram_{};  ///< kstrongest_u8's, entries >= lowest in use
-  std::array<std::uint64_t, 256> dropped_fixed_{};  ///< trimmed_cells_u8's (lo + hi) * fixed[v]
+  std::array<std::uint64_t, 256> dropped_fixed_{};  ///< TM: (trim_lo + trim_hi) * fixed[v], full windows
   std::vector<std::uint32_t> undecided_;
   std::vector<std::uint64_t> p64_;
   std::vector<std::uint8_t> row_mask_, window_u8_;
