@@ -138,10 +138,39 @@ inline __m256i window_u16(const std::uint16_t* p, std::size_t i, std::size_t t, 
   else return _mm256_min_epu16(left, right);
 }
 
-// The line screen (row_ops.hpp, LineScreen), 16 cells per step in two float
-// halves. The halves are unpacked within 128-bit lanes (cells 0-3 and 8-11,
-// then 4-7 and 12-15), so packing their masks back gives the cells in order.
-template <WindowStat Stat, int Lines, bool Exact>
+// For each set of eight cells (bit b: cell b), the offsets of its cells in
+// order, one per byte.
+struct PackedOffsets {
+  std::uint64_t of[256];
+  constexpr PackedOffsets() : of() {
+    for (unsigned set = 0; set < 256; ++set)
+      for (unsigned b = 0, k = 0; b < 8; ++b)
+        if ((set >> b) & 1u) of[set] |= std::uint64_t{b} << (8 * k++);
+  }
+};
+constexpr PackedOffsets kPackedOffsets{};
+
+// Appends cells i + b for the set bits b of `open` (16 cells) to list[n..]
+// and returns the new count, without a branch per cell: each eight cells'
+// indices from kPackedOffsets, stored whole (list has room for 8 entries
+// past the count, row_ops.hpp).
+inline std::size_t append_cells(std::uint32_t* list, std::size_t n, std::size_t i, std::uint32_t open) {
+  const __m256i base = _mm256_set1_epi32(static_cast<int>(i));
+  for (unsigned half = 0; half < 2; ++half) {
+    const unsigned set = (open >> (8 * half)) & 0xFFu;
+    const __m256i offsets = _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(static_cast<long long>(kPackedOffsets.of[set])));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(list + n),
+                        _mm256_add_epi32(base, _mm256_add_epi32(offsets, _mm256_set1_epi32(static_cast<int>(8 * half)))));
+    n += static_cast<std::size_t>(__builtin_popcount(set));
+  }
+  return n;
+}
+
+// The line screen (row_ops.hpp, LineScreen), 16 cells per step: on 16 int16
+// lanes where the screen has integer lines, else in two float halves. The
+// halves are unpacked within 128-bit lanes (cells 0-3 and 8-11, then 4-7 and
+// 12-15), so packing their masks back gives the cells in order.
+template <WindowStat Stat, int Lines, bool Exact, bool Integral>
 std::size_t line_screen(const std::uint8_t* x, const std::uint16_t* p, std::size_t lo,
                         std::size_t hi, int train, int guard, const LineScreen& screen,
                         std::uint8_t* mask, std::uint32_t* undecided, std::size_t* count) {
@@ -152,6 +181,12 @@ std::size_t line_screen(const std::uint8_t* x, const std::uint16_t* p, std::size
     keep_above[k] = _mm256_set1_ps(screen.keep_above[k]);
   }
   const __m256 detect_above = _mm256_set1_ps(screen.detect_above);
+  __m256i u_times[Lines], int_keep_above[Lines];
+  for (int k = 0; k < Lines; ++k) {
+    u_times[k] = _mm256_set1_epi16(screen.u_times[k]);
+    int_keep_above[k] = _mm256_set1_epi16(screen.int_keep_above[k]);
+  }
+  const __m256i x_scale = _mm256_set1_epi16(screen.x_scale);
   const __m256i zero = _mm256_setzero_si256();
   const __m128i one = _mm_set1_epi8(1);
   // 16 cells below first_kept are rejected with one byte compare (most of a
@@ -175,32 +210,46 @@ std::size_t line_screen(const std::uint8_t* x, const std::uint16_t* p, std::size
     }
     const __m256i u = window_u16<Stat>(p, i, t, g);
     const __m256i xw = _mm256_cvtepu8_epi16(cut);
-    const __m256 fu[2] = {_mm256_cvtepi32_ps(_mm256_unpacklo_epi16(u, zero)),
-                          _mm256_cvtepi32_ps(_mm256_unpackhi_epi16(u, zero))};
-    const __m256 fx[2] = {_mm256_cvtepi32_ps(_mm256_unpacklo_epi16(xw, zero)),
-                          _mm256_cvtepi32_ps(_mm256_unpackhi_epi16(xw, zero))};
-    __m256 keep[2], sure[2];
-    for (int h = 0; h < 2; ++h) {
-      const __m256 r0 = _mm256_fnmadd_ps(slope[0], fu[h], fx[h]);  // x - slope * U
-      keep[h] = _mm256_cmp_ps(r0, keep_above[0], _CMP_GT_OQ);
+    __m256i kept, hit;
+    if constexpr (Integral) {  // no sure detections outside the raw domain
+      const __m256i xs = _mm256_mullo_epi16(xw, x_scale);
+      kept = _mm256_cmpgt_epi16(_mm256_sub_epi16(xs, _mm256_mullo_epi16(u, u_times[0])), int_keep_above[0]);
       for (int k = 1; k < Lines; ++k)
-        keep[h] = _mm256_and_ps(
-            keep[h], _mm256_cmp_ps(_mm256_fnmadd_ps(slope[k], fu[h], fx[h]), keep_above[k], _CMP_GT_OQ));
-      sure[h] = Exact ? _mm256_cmp_ps(r0, detect_above, _CMP_GT_OQ) : _mm256_setzero_ps();
+        kept = _mm256_and_si256(
+            kept, _mm256_cmpgt_epi16(_mm256_sub_epi16(xs, _mm256_mullo_epi16(u, u_times[k])), int_keep_above[k]));
+      hit = zero;
+    } else {
+      const __m256 fu[2] = {_mm256_cvtepi32_ps(_mm256_unpacklo_epi16(u, zero)),
+                            _mm256_cvtepi32_ps(_mm256_unpackhi_epi16(u, zero))};
+      const __m256 fx[2] = {_mm256_cvtepi32_ps(_mm256_unpacklo_epi16(xw, zero)),
+                            _mm256_cvtepi32_ps(_mm256_unpackhi_epi16(xw, zero))};
+      __m256 keep[2], sure[2];
+      for (int h = 0; h < 2; ++h) {
+        const __m256 r0 = _mm256_fnmadd_ps(slope[0], fu[h], fx[h]);  // x - slope * U
+        keep[h] = _mm256_cmp_ps(r0, keep_above[0], _CMP_GT_OQ);
+        for (int k = 1; k < Lines; ++k)
+          keep[h] = _mm256_and_ps(
+              keep[h], _mm256_cmp_ps(_mm256_fnmadd_ps(slope[k], fu[h], fx[h]), keep_above[k], _CMP_GT_OQ));
+        sure[h] = Exact ? _mm256_cmp_ps(r0, detect_above, _CMP_GT_OQ) : _mm256_setzero_ps();
+      }
+      kept = _mm256_packs_epi32(_mm256_castps_si256(keep[0]), _mm256_castps_si256(keep[1]));
+      hit = _mm256_packs_epi32(_mm256_castps_si256(sure[0]), _mm256_castps_si256(sure[1]));
     }
-    const __m256i kept = _mm256_packs_epi32(_mm256_castps_si256(keep[0]), _mm256_castps_si256(keep[1]));
-    const __m256i hit = _mm256_packs_epi32(_mm256_castps_si256(sure[0]), _mm256_castps_si256(sure[1]));
     const __m128i bytes = _mm_packs_epi16(_mm256_castsi256_si128(hit), _mm256_extracti128_si256(hit, 1));
     _mm_storeu_si128(reinterpret_cast<__m128i*>(mask + i), _mm_and_si128(bytes, one));
-    // Two bits per cell; the cells an overlapping step repeats are dropped.
-    std::uint32_t open = static_cast<std::uint32_t>(_mm256_movemask_epi8(_mm256_andnot_si256(hit, kept)));
-    if (open == 0) {
+    // One bit per cell; the cells an overlapping step repeats are dropped.
+    const __m256i open_words = _mm256_andnot_si256(hit, kept);
+    std::uint32_t open = static_cast<std::uint32_t>(_mm_movemask_epi8(
+        _mm_packs_epi16(_mm256_castsi256_si128(open_words), _mm256_extracti128_si256(open_words, 1))));
+    // The raw domain's few undecided cells (a band of float error around its
+    // exact line) skip the list, the other domains' many are listed without
+    // that branch (0.8x the time on cfar-power, 1.2x on ca-train20 if not).
+    if (Exact && open == 0) {
       done = i + 16;
       continue;
     }
-    if (done > i) open &= ~((1u << (2 * (done - i))) - 1u);
-    for (; open != 0; open &= open - 1, open &= open - 1)
-      undecided[n++] = static_cast<std::uint32_t>(i + static_cast<std::size_t>(__builtin_ctz(open) >> 1));
+    if (done > i) open &= ~((1u << (done - i)) - 1u);
+    n = append_cells(undecided, n, i, open);
     done = i + 16;
   }
   *count = n;
@@ -212,8 +261,9 @@ std::size_t line_screen_u16(const std::uint8_t* x, const std::uint16_t* p, std::
                             const LineScreen& screen, std::uint8_t* mask,
                             std::uint32_t* undecided, std::size_t* count) {
   return with_screen(stat, screen, [&](auto s, auto lines) {
-    return line_screen<decltype(s)::value, decltype(lines)::value, decltype(lines)::exact>(
-        x, p, lo, hi, train, guard, screen, mask, undecided, count);
+    return line_screen<decltype(s)::value, decltype(lines)::value, decltype(lines)::exact,
+                       decltype(lines)::integral>(x, p, lo, hi, train, guard, screen, mask, undecided,
+                                                  count);
   });
 }
 

@@ -114,10 +114,25 @@ std::size_t limit_test_u16(const std::uint8_t* x, const std::uint16_t* p, std::s
   });
 }
 
-// The line screen (row_ops.hpp, LineScreen), 32 cells per step in two float
-// halves of 16 (cells 0-15, then 16-31), whose compare masks join into one
-// 32-bit mask in cell order.
-template <WindowStat Stat, int Lines, bool Exact>
+// Appends cells i + b for the set bits b of `open` (32 cells) to list[n..]
+// and returns the new count, without a branch per cell: each half's
+// indices compressed in a register and stored whole (list has room for 16
+// entries past the count, row_ops.hpp).
+inline std::size_t append_cells(std::uint32_t* list, std::size_t n, std::size_t i, std::uint32_t open) {
+  const __m512i lanes = _mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(i)),
+                                         _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15));
+  const auto low = static_cast<__mmask16>(open), high = static_cast<__mmask16>(open >> 16);
+  _mm512_storeu_si512(list + n, _mm512_maskz_compress_epi32(low, lanes));
+  n += static_cast<std::size_t>(__builtin_popcount(low));
+  _mm512_storeu_si512(list + n, _mm512_maskz_compress_epi32(high, _mm512_add_epi32(lanes, _mm512_set1_epi32(16))));
+  return n + static_cast<std::size_t>(__builtin_popcount(high));
+}
+
+// The line screen (row_ops.hpp, LineScreen), 32 cells per step: on 32
+// int16 lanes where the screen has integer lines, else in two float halves of
+// 16 (cells 0-15, then 16-31), whose compare masks join into one 32-bit mask
+// in cell order.
+template <WindowStat Stat, int Lines, bool Exact, bool Integral>
 std::size_t line_screen(const std::uint8_t* x, const std::uint16_t* p, std::size_t lo,
                         std::size_t hi, int train, int guard, const LineScreen& screen,
                         std::uint8_t* mask, std::uint32_t* undecided, std::size_t* count) {
@@ -128,6 +143,12 @@ std::size_t line_screen(const std::uint8_t* x, const std::uint16_t* p, std::size
     keep_above[k] = _mm512_set1_ps(screen.keep_above[k]);
   }
   const __m512 detect_above = _mm512_set1_ps(screen.detect_above);
+  __m512i u_times[Lines], int_keep_above[Lines];
+  for (int k = 0; k < Lines; ++k) {
+    u_times[k] = _mm512_set1_epi16(screen.u_times[k]);
+    int_keep_above[k] = _mm512_set1_epi16(screen.int_keep_above[k]);
+  }
+  const __m512i x_scale = _mm512_set1_epi16(screen.x_scale);
   const __m512i one = _mm512_set1_epi8(1);
   // 32 cells below first_kept are rejected with one byte compare (most of a
   // row, when b is large).
@@ -149,32 +170,39 @@ std::size_t line_screen(const std::uint8_t* x, const std::uint16_t* p, std::size
       continue;
     }
     const __m512i u = window_u16<Stat>(p, i, t, g);
-    const __m512 fu[2] = {_mm512_cvtepi32_ps(_mm512_cvtepu16_epi32(_mm512_castsi512_si256(u))),
-                          _mm512_cvtepi32_ps(_mm512_cvtepu16_epi32(_mm512_extracti64x4_epi64(u, 1)))};
-    const __m512 fx[2] = {_mm512_cvtepi32_ps(_mm512_cvtepu8_epi32(_mm256_castsi256_si128(cut))),
-                          _mm512_cvtepi32_ps(_mm512_cvtepu8_epi32(_mm256_extracti128_si256(cut, 1)))};
-    std::uint32_t kept = 0, hit = 0;
-    for (int h = 0; h < 2; ++h) {
-      const __m512 r0 = _mm512_fnmadd_ps(slope[0], fu[h], fx[h]);  // x - slope * U
-      __mmask16 keep = _mm512_cmp_ps_mask(r0, keep_above[0], _CMP_GT_OQ);
-      for (int k = 1; k < Lines; ++k)
-        keep = _mm512_mask_cmp_ps_mask(keep, _mm512_fnmadd_ps(slope[k], fu[h], fx[h]), keep_above[k],
-                                       _CMP_GT_OQ);
-      const __mmask16 sure = Exact ? _mm512_mask_cmp_ps_mask(keep, r0, detect_above, _CMP_GT_OQ) : __mmask16{0};
-      kept |= static_cast<std::uint32_t>(keep) << (16 * h);
-      hit |= static_cast<std::uint32_t>(sure) << (16 * h);
+    std::uint32_t kept = ~std::uint32_t{0}, hit = 0;
+    if constexpr (Integral) {  // no sure detections outside the raw domain
+      const __m512i xs = _mm512_mullo_epi16(_mm512_cvtepu8_epi16(cut), x_scale);
+      for (int k = 0; k < Lines; ++k)
+        kept = _mm512_mask_cmpgt_epi16_mask(kept, _mm512_sub_epi16(xs, _mm512_mullo_epi16(u, u_times[k])),
+                                            int_keep_above[k]);
+    } else {
+      const __m512 fu[2] = {_mm512_cvtepi32_ps(_mm512_cvtepu16_epi32(_mm512_castsi512_si256(u))),
+                            _mm512_cvtepi32_ps(_mm512_cvtepu16_epi32(_mm512_extracti64x4_epi64(u, 1)))};
+      const __m512 fx[2] = {_mm512_cvtepi32_ps(_mm512_cvtepu8_epi32(_mm256_castsi256_si128(cut))),
+                            _mm512_cvtepi32_ps(_mm512_cvtepu8_epi32(_mm256_extracti128_si256(cut, 1)))};
+      kept = 0;
+      for (int h = 0; h < 2; ++h) {
+        const __m512 r0 = _mm512_fnmadd_ps(slope[0], fu[h], fx[h]);  // x - slope * U
+        __mmask16 keep = _mm512_cmp_ps_mask(r0, keep_above[0], _CMP_GT_OQ);
+        for (int k = 1; k < Lines; ++k)
+          keep = _mm512_mask_cmp_ps_mask(keep, _mm512_fnmadd_ps(slope[k], fu[h], fx[h]), keep_above[k],
+                                         _CMP_GT_OQ);
+        const __mmask16 sure = Exact ? _mm512_mask_cmp_ps_mask(keep, r0, detect_above, _CMP_GT_OQ) : __mmask16{0};
+        kept |= static_cast<std::uint32_t>(keep) << (16 * h);
+        hit |= static_cast<std::uint32_t>(sure) << (16 * h);
+      }
     }
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(mask + i),
                         _mm512_castsi512_si256(_mm512_maskz_mov_epi8(hit, one)));
     std::uint32_t open = kept & ~hit;
-    if (open == 0) {
+    if (Exact && open == 0) {  // the raw domain's undecided cells are few (avx2_rows.cpp)
       done = i + 32;
       continue;
     }
     // The cells an overlapping step repeats are dropped.
     if (done > i) open &= ~static_cast<std::uint32_t>((std::uint64_t{1} << (done - i)) - 1u);
-    for (; open != 0; open &= open - 1)
-      undecided[n++] = static_cast<std::uint32_t>(i + static_cast<std::size_t>(__builtin_ctz(open)));
+    n = append_cells(undecided, n, i, open);
     done = i + 32;
   }
   *count = n;
@@ -186,8 +214,9 @@ std::size_t line_screen_u16(const std::uint8_t* x, const std::uint16_t* p, std::
                             const LineScreen& screen, std::uint8_t* mask,
                             std::uint32_t* undecided, std::size_t* count) {
   return with_screen(stat, screen, [&](auto s, auto lines) {
-    return line_screen<decltype(s)::value, decltype(lines)::value, decltype(lines)::exact>(
-        x, p, lo, hi, train, guard, screen, mask, undecided, count);
+    return line_screen<decltype(s)::value, decltype(lines)::value, decltype(lines)::exact,
+                       decltype(lines)::integral>(x, p, lo, hi, train, guard, screen, mask, undecided,
+                                                  count);
   });
 }
 

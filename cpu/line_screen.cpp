@@ -1,5 +1,6 @@
 #include "bfar/cpu/line_screen.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace bfar::cpu {
@@ -44,10 +45,20 @@ std::optional<LineScreen> make_line_screen(const DetectorConfig& c, const Domain
   const double A = a * (1.0 - 3.0 * eps - std::ldexp(1.0, -48));
   const double B = b * (1.0 - 2.0 * eps - std::ldexp(1.0, -48));
   const double d = decade_counts(c.domain);
+  // The integer lines (row_ops.hpp): 2m x - 2 slope U > 2m (at - margin),
+  // rounded down on the right, keep every cell the real line keeps; the
+  // margin only widens the band. |2m x - 2 slope U| <= 2m * 255.
+  const bool integral = 2.0 * m * 255.0 <= 32767.0;
+  if (integral) s.x_scale = static_cast<std::int16_t>(2 * cells_in_mean);
   const auto add = [&](double slope, double at) {
     const int k = s.lines++;
     s.slope[k] = static_cast<float>(slope / m);
     s.keep_above[k] = static_cast<float>(at) - margin(1.0, at);
+    if (integral) {
+      const double scaled = std::floor(2.0 * m * (at - static_cast<double>(margin(1.0, at))));
+      s.u_times[k] = static_cast<std::int16_t>(2.0 * slope);
+      s.int_keep_above[k] = static_cast<std::int16_t>(std::clamp(scaled, -32768.0, 32767.0));
+    }
   };
   if (B > 0.0) {  // F >= d log10 B: x must exceed the line's float value
     add(0.0, d * std::log10(B));

@@ -28,18 +28,29 @@ inline auto with_stat(WindowStat stat, F f) {
 }
 
 /// The line screen's shape as template arguments: f(StatTag, LinesTag) with
-/// `decltype(lines)::value` the number of lines and `decltype(lines)::exact`
-/// whether the one line decides detections (the raw domain).
-template <int N, bool E>
+/// `decltype(lines)::value` the number of lines, `decltype(lines)::exact`
+/// whether the one line decides detections (the raw domain) and
+/// `decltype(lines)::integral` whether the lines are evaluated on integers
+/// (LineScreen::x_scale).
+template <int N, bool E, bool I = false>
 struct LinesTag {
   static constexpr int value = N;
   static constexpr bool exact = E;
+  static constexpr bool integral = I;
 };
 
 template <class F>
 inline auto with_screen(WindowStat stat, const LineScreen& screen, F f) {
   return with_stat(stat, [&](auto s) {
     if (screen.exact) return f(s, LinesTag<1, true>{});
+    if (screen.x_scale != 0) {
+      switch (screen.lines) {
+        case 1: return f(s, LinesTag<1, false, true>{});
+        case 2: return f(s, LinesTag<2, false, true>{});
+        default: break;
+      }
+      return f(s, LinesTag<3, false, true>{});
+    }
     switch (screen.lines) {
       case 1: return f(s, LinesTag<1, false>{});
       case 2: return f(s, LinesTag<2, false>{});

@@ -42,7 +42,19 @@ struct LineScreen {
   /// Cells with x < first_kept are rejected by a line of slope 0 (0: no such
   /// line; 256: every cell). Only when not `exact`.
   int first_kept = 0;
+  /// The same lines in exact 16-bit integers, where every slope is 0, 1/m or
+  /// 1/(2m) (the amplitude and power domains; m the cells in the mean) and
+  /// 2m * 255 fits an int16 (m <= 64): a cell is kept when
+  ///   x_scale * x - u_times[k] * U > int_keep_above[k]   for every line k,
+  /// with x_scale = 2m and u_times[k] = 2m * slope[k] (0, 1 or 2). Twice the
+  /// cells per vector of the float lines, and no conversions. 0: float only.
+  std::int16_t x_scale = 0;
+  std::int16_t u_times[kMaxLines] = {};
+  std::int16_t int_keep_above[kMaxLines] = {};
 };
+
+/// The room an undecided-cell list needs past its cells (line_screen_u16).
+inline constexpr std::size_t kListSlack = 32;
 
 /// Each test processes [lo, hi) in whole vectors of its width W, the last one
 /// overlapping its predecessor, and returns hi — or lo when hi - lo < W, in
@@ -103,7 +115,8 @@ struct RowOps {
   /// The line screen on the uint16 prefix sums of the counts (prefix_u16), for
   /// i in [lo, hi) with full windows: mask[i] = 1 for sure detections, 0
   /// otherwise; the undecided cells are appended to `undecided` (room for hi -
-  /// lo indices, ascending, each once) and counted in `*undecided_count`. Null
+  /// lo + kListSlack indices: whole vectors are stored past the count;
+  /// ascending, each once) and counted in `*undecided_count`. Null
   /// where an ISA does not provide it (the driver then uses limit_test_*).
   /// In the raw domain it is used only where `screen_raw` says so.
   std::size_t (*line_screen_u16)(const std::uint8_t* x, const std::uint16_t* p, std::size_t lo,

@@ -235,7 +235,7 @@ class SimdKernel final : public Kernel {
                                    mask);
         break;
       case U8Path::lines: {
-        undecided_.resize(bins);
+        undecided_.resize(bins + kListSlack);
         std::size_t open = 0;
         done = ops_.line_screen_u16(x, p16_.data(), f0, f1, c_.train, c_.guard, stat_, *screen_,
                                     mask, undecided_.data(), &open);

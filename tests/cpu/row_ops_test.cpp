@@ -66,7 +66,7 @@ TEST_P(LineScreenRowOp, SureAndRejectedCellsAgreeWithTheExactTest) {
   std::mt19937_64 rng(91);
   struct Ab { double a, b; };
   const Ab settings[] = {{1.0, 0.0}, {1.0, 20.0}, {2.0, 0.0}, {0.5, 5.0}, {1.3, 7.5}, {0.0, 30.0}, {3.0, 0.25}};
-  int screened = 0, undecided_total = 0, sure_total = 0;
+  int screened = 0, undecided_total = 0, sure_total = 0, integral = 0, float_only = 0;
   for (const Domain domain : {Domain::raw, Domain::amplitude, Domain::power})
     for (const EstimatorKind estimator : {EstimatorKind::ca, EstimatorKind::go, EstimatorKind::so})
       for (const Ab ab : settings)
@@ -81,54 +81,68 @@ TEST_P(LineScreenRowOp, SureAndRejectedCellsAgreeWithTheExactTest) {
           c.offset = domain == Domain::raw ? ab.b : ab.b / 4.0;
           const DomainTable& table = domain_table(domain);
           const int m = estimator == EstimatorKind::ca ? 2 * train : train;
-          const auto screen = make_line_screen(c, table, m);
-          if (!screen) continue;
-          ++screened;
-          const auto limit = reference::mean_limits(c, table, m);
-          const WindowStat stat = estimator == EstimatorKind::go   ? WindowStat::max_side
-                                  : estimator == EstimatorKind::so ? WindowStat::min_side
-                                                                   : WindowStat::sum;
-          const std::size_t n = 300 + std::uniform_int_distribution<std::size_t>(0, 200)(rng);
-          const std::vector<std::uint8_t> x = test_row(rng, n);
-          std::vector<std::uint16_t> p(n + 1);
-          ops.prefix_u16(x.data(), n, p.data());
-          const std::size_t t = static_cast<std::size_t>(train), g = 2, lo = t + g, hi = n - t - g;
-          std::vector<std::uint8_t> mask(n, 7);
-          std::vector<std::uint32_t> undecided(hi - lo);
-          std::size_t open = 0;
-          const std::size_t done = ops.line_screen_u16(x.data(), p.data(), lo, hi, train, c.guard, stat,
-                                                       *screen, mask.data(), undecided.data(), &open);
-          ASSERT_EQ(done, hi);
-          std::vector<bool> listed(n, false);
-          for (std::size_t k = 0; k < open; ++k) {
-            ASSERT_TRUE(k == 0 || undecided[k] > undecided[k - 1]) << "undecided cells out of order";
-            ASSERT_GE(undecided[k], lo);
-            ASSERT_LT(undecided[k], hi);
-            listed[undecided[k]] = true;
+          const auto built = make_line_screen(c, table, m);
+          if (!built) continue;
+          // Where the lines have an integer form, the float form is checked too.
+          std::vector<LineScreen> forms{*built};
+          if (built->x_scale != 0) {
+            ++integral;
+            forms.push_back(*built);
+            forms.back().x_scale = 0;
+          } else if (domain != Domain::raw) {
+            ++float_only;
           }
-          for (std::size_t i = lo; i < hi; ++i) {
-            std::uint64_t left = 0, right = 0;
-            for (std::size_t j = i - g - t; j < i - g; ++j) left += table.fixed[x[j]];
-            for (std::size_t j = i + g + 1; j <= i + g + t; ++j) right += table.fixed[x[j]];
-            const std::uint64_t u = stat == WindowStat::sum        ? left + right
-                                    : stat == WindowStat::max_side ? std::max(left, right)
-                                                                   : std::min(left, right);
-            const bool detection = u < limit[x[i]];
-            const std::string where = std::string(GetParam().name) + " " + describe(c) + " cell " +
-                                      std::to_string(i) + " x " + std::to_string(x[i]);
-            ASSERT_TRUE(mask[i] == 0 || mask[i] == 1) << where;
-            if (mask[i] == 1) {
-              ASSERT_TRUE(detection) << "marked a detection: " << where;
-              ASSERT_FALSE(listed[i]) << "marked and listed: " << where;
-              ++sure_total;
-            } else if (listed[i]) {
-              ++undecided_total;
-            } else {
-              ASSERT_FALSE(detection) << "rejected a detection: " << where;
+          for (const LineScreen& screen : forms) {
+            ++screened;
+            const auto limit = reference::mean_limits(c, table, m);
+            const WindowStat stat = estimator == EstimatorKind::go   ? WindowStat::max_side
+                                    : estimator == EstimatorKind::so ? WindowStat::min_side
+                                                                     : WindowStat::sum;
+            const std::size_t n = 300 + std::uniform_int_distribution<std::size_t>(0, 200)(rng);
+            const std::vector<std::uint8_t> x = test_row(rng, n);
+            std::vector<std::uint16_t> p(n + 1);
+            ops.prefix_u16(x.data(), n, p.data());
+            const std::size_t t = static_cast<std::size_t>(train), g = 2, lo = t + g, hi = n - t - g;
+            std::vector<std::uint8_t> mask(n, 7);
+            std::vector<std::uint32_t> undecided(hi - lo + kListSlack);
+            std::size_t open = 0;
+            const std::size_t done = ops.line_screen_u16(x.data(), p.data(), lo, hi, train, c.guard, stat,
+                                                         screen, mask.data(), undecided.data(), &open);
+            ASSERT_EQ(done, hi);
+            std::vector<bool> listed(n, false);
+            for (std::size_t k = 0; k < open; ++k) {
+              ASSERT_TRUE(k == 0 || undecided[k] > undecided[k - 1]) << "undecided cells out of order";
+              ASSERT_GE(undecided[k], lo);
+              ASSERT_LT(undecided[k], hi);
+              listed[undecided[k]] = true;
+            }
+            for (std::size_t i = lo; i < hi; ++i) {
+              std::uint64_t left = 0, right = 0;
+              for (std::size_t j = i - g - t; j < i - g; ++j) left += table.fixed[x[j]];
+              for (std::size_t j = i + g + 1; j <= i + g + t; ++j) right += table.fixed[x[j]];
+              const std::uint64_t u = stat == WindowStat::sum        ? left + right
+                                      : stat == WindowStat::max_side ? std::max(left, right)
+                                                                     : std::min(left, right);
+              const bool detection = u < limit[x[i]];
+              const std::string where = std::string(GetParam().name) + " " + describe(c) +
+                                        (screen.x_scale != 0 ? " (integer lines)" : " (float lines)") +
+                                        " cell " + std::to_string(i) + " x " + std::to_string(x[i]);
+              ASSERT_TRUE(mask[i] == 0 || mask[i] == 1) << where;
+              if (mask[i] == 1) {
+                ASSERT_TRUE(detection) << "marked a detection: " << where;
+                ASSERT_FALSE(listed[i]) << "marked and listed: " << where;
+                ++sure_total;
+              } else if (listed[i]) {
+                ++undecided_total;
+              } else {
+                ASSERT_FALSE(detection) << "rejected a detection: " << where;
+              }
             }
           }
         }
   EXPECT_GT(screened, 100);
+  EXPECT_GT(integral, 50);        // both forms of the amplitude and power lines were checked
+  EXPECT_GT(float_only, 5);       // and screens too wide for int16 (m > 64) keep float lines
   EXPECT_GT(sure_total, 0);       // the raw domain decides detections in float
   EXPECT_GT(undecided_total, 0);  // and cells on the threshold are left to the exact test
 }
