@@ -187,6 +187,7 @@ std::size_t line_screen(const std::uint8_t* x, const std::uint16_t* p, std::size
     int_keep_above[k] = _mm256_set1_epi16(screen.int_keep_above[k]);
   }
   const __m256i x_scale = _mm256_set1_epi16(screen.x_scale);
+  const __m256i int_detect_above = _mm256_set1_epi16(screen.int_detect_above);
   const __m256i zero = _mm256_setzero_si256();
   const __m128i one = _mm_set1_epi8(1);
   // 16 cells below first_kept are rejected with one byte compare (most of a
@@ -211,13 +212,14 @@ std::size_t line_screen(const std::uint8_t* x, const std::uint16_t* p, std::size
     const __m256i u = window_u16<Stat>(p, i, t, g);
     const __m256i xw = _mm256_cvtepu8_epi16(cut);
     __m256i kept, hit;
-    if constexpr (Integral) {  // no sure detections outside the raw domain
+    if constexpr (Integral) {
       const __m256i xs = _mm256_mullo_epi16(xw, x_scale);
-      kept = _mm256_cmpgt_epi16(_mm256_sub_epi16(xs, _mm256_mullo_epi16(u, u_times[0])), int_keep_above[0]);
+      const __m256i l0 = _mm256_sub_epi16(xs, _mm256_mullo_epi16(u, u_times[0]));
+      kept = _mm256_cmpgt_epi16(l0, int_keep_above[0]);
       for (int k = 1; k < Lines; ++k)
         kept = _mm256_and_si256(
             kept, _mm256_cmpgt_epi16(_mm256_sub_epi16(xs, _mm256_mullo_epi16(u, u_times[k])), int_keep_above[k]));
-      hit = zero;
+      hit = Exact ? _mm256_cmpgt_epi16(l0, int_detect_above) : zero;
     } else {
       const __m256 fu[2] = {_mm256_cvtepi32_ps(_mm256_unpacklo_epi16(u, zero)),
                             _mm256_cvtepi32_ps(_mm256_unpackhi_epi16(u, zero))};

@@ -149,6 +149,7 @@ std::size_t line_screen(const std::uint8_t* x, const std::uint16_t* p, std::size
     int_keep_above[k] = _mm512_set1_epi16(screen.int_keep_above[k]);
   }
   const __m512i x_scale = _mm512_set1_epi16(screen.x_scale);
+  const __m512i int_detect_above = _mm512_set1_epi16(screen.int_detect_above);
   const __m512i one = _mm512_set1_epi8(1);
   // 32 cells below first_kept are rejected with one byte compare (most of a
   // row, when b is large).
@@ -171,11 +172,13 @@ std::size_t line_screen(const std::uint8_t* x, const std::uint16_t* p, std::size
     }
     const __m512i u = window_u16<Stat>(p, i, t, g);
     std::uint32_t kept = ~std::uint32_t{0}, hit = 0;
-    if constexpr (Integral) {  // no sure detections outside the raw domain
+    if constexpr (Integral) {
       const __m512i xs = _mm512_mullo_epi16(_mm512_cvtepu8_epi16(cut), x_scale);
+      const __m512i l0 = _mm512_sub_epi16(xs, _mm512_mullo_epi16(u, u_times[0]));
       for (int k = 0; k < Lines; ++k)
-        kept = _mm512_mask_cmpgt_epi16_mask(kept, _mm512_sub_epi16(xs, _mm512_mullo_epi16(u, u_times[k])),
+        kept = _mm512_mask_cmpgt_epi16_mask(kept, k == 0 ? l0 : _mm512_sub_epi16(xs, _mm512_mullo_epi16(u, u_times[k])),
                                             int_keep_above[k]);
+      if constexpr (Exact) hit = _mm512_mask_cmpgt_epi16_mask(kept, l0, int_detect_above);
     } else {
       const __m512 fu[2] = {_mm512_cvtepi32_ps(_mm512_cvtepu16_epi32(_mm512_castsi512_si256(u))),
                             _mm512_cvtepi32_ps(_mm512_cvtepu16_epi32(_mm512_extracti64x4_epi64(u, 1)))};

@@ -31,6 +31,20 @@ std::optional<LineScreen> make_line_screen(const DetectorConfig& c, const Domain
     s.slope[0] = static_cast<float>(a / m);
     s.keep_above[0] = static_cast<float>(b) - delta;
     s.detect_above = static_cast<float>(b) + delta;
+    // With a whole a, L = m x - a U is an integer and x > T iff L > m b:
+    // where m b is (within 1e-6 of) a whole N, a cell with L = N sits on the
+    // threshold and is undecided, L > N surely detects and L < N surely not;
+    // otherwise L > floor(m b) decides alone. Either way x is at least
+    // 1e-6 / m from T, far beyond the double reference's rounding.
+    const double mb = m * b, whole = std::round(mb);
+    if (a >= 0.0 && a == std::round(a) && m * 255.0 * (1.0 + a) <= 32767.0 && std::abs(mb) < 30000.0) {
+      const bool on_whole = std::abs(mb - whole) < 1e-6;
+      const double detect_above = on_whole ? whole : std::floor(mb);
+      s.x_scale = static_cast<std::int16_t>(cells_in_mean);
+      s.u_times[0] = static_cast<std::int16_t>(a);
+      s.int_detect_above = static_cast<std::int16_t>(detect_above);
+      s.int_keep_above[0] = static_cast<std::int16_t>(on_whole ? detect_above - 1.0 : detect_above);
+    }
     return s;
   }
   if (b < 0.0) return std::nullopt;

@@ -42,7 +42,10 @@ struct LinesTag {
 template <class F>
 inline auto with_screen(WindowStat stat, const LineScreen& screen, F f) {
   return with_stat(stat, [&](auto s) {
-    if (screen.exact) return f(s, LinesTag<1, true>{});
+    if (screen.exact) {
+      if (screen.x_scale != 0) return f(s, LinesTag<1, true, true>{});
+      return f(s, LinesTag<1, true>{});
+    }
     if (screen.x_scale != 0) {
       switch (screen.lines) {
         case 1: return f(s, LinesTag<1, false, true>{});

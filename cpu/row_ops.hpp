@@ -42,15 +42,18 @@ struct LineScreen {
   /// Cells with x < first_kept are rejected by a line of slope 0 (0: no such
   /// line; 256: every cell). Only when not `exact`.
   int first_kept = 0;
-  /// The same lines in exact 16-bit integers, where every slope is 0, 1/m or
-  /// 1/(2m) (the amplitude and power domains; m the cells in the mean) and
-  /// 2m * 255 fits an int16 (m <= 64): a cell is kept when
-  ///   x_scale * x - u_times[k] * U > int_keep_above[k]   for every line k,
-  /// with x_scale = 2m and u_times[k] = 2m * slope[k] (0, 1 or 2). Twice the
+  /// The same lines in exact 16-bit integers, L_k = x_scale * x - u_times[k] * U:
+  /// a cell is kept when L_k > int_keep_above[k] for every line k and, when
+  /// `exact`, surely a detection when L_0 > int_detect_above. In the amplitude
+  /// and power domains every slope is 0, 1/m or 1/(2m) (m the cells in the
+  /// mean), so x_scale = 2m and u_times[k] = 2m * slope[k] (0, 1 or 2), where
+  /// 2m * 255 fits an int16 (m <= 64); in the raw domain x_scale = m and
+  /// u_times[0] = a, where a is whole and m * 255 * (1 + a) fits. Twice the
   /// cells per vector of the float lines, and no conversions. 0: float only.
   std::int16_t x_scale = 0;
   std::int16_t u_times[kMaxLines] = {};
   std::int16_t int_keep_above[kMaxLines] = {};
+  std::int16_t int_detect_above = 0;
 };
 
 /// The room an undecided-cell list needs past its cells (line_screen_u16).

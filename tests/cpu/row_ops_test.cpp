@@ -66,7 +66,7 @@ TEST_P(LineScreenRowOp, SureAndRejectedCellsAgreeWithTheExactTest) {
   std::mt19937_64 rng(91);
   struct Ab { double a, b; };
   const Ab settings[] = {{1.0, 0.0}, {1.0, 20.0}, {2.0, 0.0}, {0.5, 5.0}, {1.3, 7.5}, {0.0, 30.0}, {3.0, 0.25}};
-  int screened = 0, undecided_total = 0, sure_total = 0, integral = 0, float_only = 0;
+  int screened = 0, undecided_total = 0, sure_total = 0, integral = 0, raw_integral = 0, float_only = 0;
   for (const Domain domain : {Domain::raw, Domain::amplitude, Domain::power})
     for (const EstimatorKind estimator : {EstimatorKind::ca, EstimatorKind::go, EstimatorKind::so})
       for (const Ab ab : settings)
@@ -86,7 +86,7 @@ TEST_P(LineScreenRowOp, SureAndRejectedCellsAgreeWithTheExactTest) {
           // Where the lines have an integer form, the float form is checked too.
           std::vector<LineScreen> forms{*built};
           if (built->x_scale != 0) {
-            ++integral;
+            ++(domain == Domain::raw ? raw_integral : integral);
             forms.push_back(*built);
             forms.back().x_scale = 0;
           } else if (domain != Domain::raw) {
@@ -143,6 +143,7 @@ TEST_P(LineScreenRowOp, SureAndRejectedCellsAgreeWithTheExactTest) {
   EXPECT_GT(screened, 100);
   EXPECT_GT(integral, 50);        // both forms of the amplitude and power lines were checked
   EXPECT_GT(float_only, 5);       // and screens too wide for int16 (m > 64) keep float lines
+  EXPECT_GT(raw_integral, 20);    // the raw domain's integer line (whole a) and its float form
   EXPECT_GT(sure_total, 0);       // the raw domain decides detections in float
   EXPECT_GT(undecided_total, 0);  // and cells on the threshold are left to the exact test
 }
