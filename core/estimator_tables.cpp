@@ -29,6 +29,23 @@ std::array<std::uint64_t, 256> mean_limits(const DetectorConfig& c, const Domain
   return limit;
 }
 
+std::array<std::uint64_t, 256> mean_limits_near(const DetectorConfig& c, const DomainTable& t, int m,
+                                                const std::array<std::uint64_t, 256>& near, int near_m) {
+  const double factor = mean_factor(t, static_cast<std::size_t>(m));
+  const auto threshold = [&](std::uint64_t u) {
+    return threshold_of(c, static_cast<double>(u) * factor);
+  };
+  const std::uint64_t u_max = t.fixed[255] * static_cast<std::uint64_t>(m);
+  const double scale = static_cast<double>(m) / static_cast<double>(near_m);
+  std::array<std::uint64_t, 256> limit{};
+  for (std::size_t x = 0; x < 256; ++x) {
+    const double guess = static_cast<double>(near[x]) * scale;
+    const std::uint64_t start = guess >= static_cast<double>(u_max) ? u_max : static_cast<std::uint64_t>(guess);
+    limit[x] = count_below_near(u_max, t.value[x], threshold, start);
+  }
+  return limit;
+}
+
 std::array<int, 256> rank_levels(const DetectorConfig& c, const DomainTable& t) {
   std::array<int, 256> levels{};
   for (int x = 0; x < 256; ++x) {

@@ -30,6 +30,14 @@ std::vector<Estimator> estimators_by_cells(const DetectorConfig& config);
 std::array<std::uint64_t, 256> mean_limits(const DetectorConfig& config, const DomainTable& table,
                                            int m);
 
+/// The same table, searched from another window size's: `near` holds
+/// mean_limits(config, table, near_m), scaled by m / near_m as the guess of
+/// each entry. Equal to mean_limits(config, table, m), in about a twelfth of
+/// its time (the OpenCL host's tables of every window size).
+std::array<std::uint64_t, 256> mean_limits_near(const DetectorConfig& config, const DomainTable& table,
+                                                int m, const std::array<std::uint64_t, 256>& near,
+                                                int near_m);
+
 /// OS: q[x] = max{y : threshold_of(value[y]) < value[x]}, or -1 when there is
 /// none. T(value[y]) is nondecreasing in y, so a cell of value x is a
 /// detection exactly when the rank-th smallest window cell is <= q[x].

@@ -51,14 +51,48 @@ std::pair<std::size_t, std::size_t> gate_bins(const ScanView<T>& scan, const Det
 /// threshold: then threshold(U) < v exactly when U < the result. The vector
 /// and device backends build their exact lookup tables with it.
 template <class U, class Threshold>
-U count_below(U u_max, double v, const Threshold& threshold) {
-  U lo = 0, hi = u_max + 1;  // answer in [lo, hi]
+U count_below_between(U lo, U hi, double v, const Threshold& threshold) {  // answer in [lo, hi]
   while (lo < hi) {
     const U mid = lo + (hi - lo) / 2;
     if (threshold(mid) < v) lo = mid + 1;
     else hi = mid;
   }
   return lo;
+}
+template <class U, class Threshold>
+U count_below(U u_max, double v, const Threshold& threshold) {
+  return count_below_between(U{0}, u_max + 1, v, threshold);
+}
+
+/// count_below, searched outward from a guess in steps that double, then
+/// bisected: the same result whatever the guess, in a few evaluations of the
+/// threshold when the guess is close (log2 of its error, twice).
+template <class U, class Threshold>
+U count_below_near(U u_max, double v, const Threshold& threshold, U guess) {
+  guess = std::min(guess, u_max);
+  U lo = 0, hi = u_max + 1;  // answer in [lo, hi]
+  if (threshold(guess) < v) {
+    lo = guess + 1;
+    for (U step = 1; step <= hi - lo; step = step <= (hi - lo) / 2 ? 2 * step : hi - lo + 1) {
+      const U probe = lo + step - 1;
+      if (!(threshold(probe) < v)) {
+        hi = probe;
+        break;
+      }
+      lo = probe + 1;
+    }
+  } else {
+    hi = guess;
+    for (U step = 1; step <= hi - lo; step = step <= (hi - lo) / 2 ? 2 * step : hi - lo + 1) {
+      const U probe = hi - step;
+      if (threshold(probe) < v) {
+        lo = probe + 1;
+        break;
+      }
+      hi = probe;
+    }
+  }
+  return count_below_between(lo, hi, v, threshold);
 }
 
 /// T from Z for the threshold detectors.

@@ -52,8 +52,10 @@ U8Tables build_u8_tables(const DetectorConfig& c) {
     case EstimatorKind::so: m_max = c.train; [[fallthrough]];
     case EstimatorKind::ca: out.mode = U8Mode::limit; break;
   }
+  // Each size searched from the largest's table (the same tables, faster).
+  const auto widest = reference::mean_limits(c, t, m_max);
   for (int m = 1; m <= m_max; ++m) {
-    const auto limits = reference::mean_limits(c, t, m);
+    const auto limits = m == m_max ? widest : reference::mean_limits_near(c, t, m, widest, m_max);
     std::copy(limits.begin(), limits.end(),
               out.limit.begin() + static_cast<std::ptrdiff_t>(m) * 256);
   }

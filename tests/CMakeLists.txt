@@ -33,7 +33,7 @@ function(bfar_test name)
 endfunction()
 
 bfar_test(core_tests
-  SOURCES core/config_test.cpp core/window_test.cpp core/domain_test.cpp
+  SOURCES core/config_test.cpp core/window_test.cpp core/domain_test.cpp core/estimator_tables_test.cpp
   DEPS bfar::core)
 bfar_test(threshold_math_tests OPTIMIZED
   SOURCES core/threshold_math_test.cpp core/monte_carlo_test.cpp
