@@ -243,10 +243,11 @@ std::size_t line_screen(const std::uint8_t* x, const std::uint16_t* p, std::size
     const __m256i open_words = _mm256_andnot_si256(hit, kept);
     std::uint32_t open = static_cast<std::uint32_t>(_mm_movemask_epi8(
         _mm_packs_epi16(_mm256_castsi256_si128(open_words), _mm256_extracti128_si256(open_words, 1))));
-    // The raw domain's few undecided cells (a band of float error around its
-    // exact line) skip the list, the other domains' many are listed without
-    // that branch (0.8x the time on cfar-power, 1.2x on ca-train20 if not).
-    if (Exact && open == 0) {
+    // A vector without undecided cells skips the list: almost every one in
+    // the raw domain (1.2x the time of ca-train20 without the test), most on
+    // real scans in the others (cfar-power on the real clip 0.95x, simulated
+    // scans neutral); the listing itself has no branch per cell.
+    if (open == 0) {
       done = i + 16;
       continue;
     }

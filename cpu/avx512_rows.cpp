@@ -199,7 +199,7 @@ std::size_t line_screen(const std::uint8_t* x, const std::uint16_t* p, std::size
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(mask + i),
                         _mm512_castsi512_si256(_mm512_maskz_mov_epi8(hit, one)));
     std::uint32_t open = kept & ~hit;
-    if (Exact && open == 0) {  // the raw domain's undecided cells are few (avx2_rows.cpp)
+    if (open == 0) {  // no undecided cells: no list (avx2_rows.cpp)
       done = i + 32;
       continue;
     }
