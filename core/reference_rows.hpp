@@ -181,7 +181,12 @@ class RowF32 {
   void load(const float* row, std::size_t bins) {
     row_ = row;
     mapped_.resize(bins);
-    for (std::size_t i = 0; i < bins; ++i) mapped_[i] = to_domain(row[i], domain_);
+    // The domain chosen once per row, so the raw domain's loop is a plain
+    // conversion the compiler vectorizes.
+    if (domain_ == Domain::raw)
+      for (std::size_t i = 0; i < bins; ++i) mapped_[i] = row[i];
+    else
+      for (std::size_t i = 0; i < bins; ++i) mapped_[i] = to_domain(row[i], domain_);
   }
   double value(std::size_t i) const { return mapped_[i]; }
   float stored(std::size_t i) const { return row_[i]; }

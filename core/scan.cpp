@@ -1,5 +1,6 @@
 #include "bfar/core/scan.hpp"
 
+#include <bit>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -52,6 +53,13 @@ void validate_view(const ScanView<T>& scan) {
 void check_finite(const ScanViewF32& scan) {
   for (std::size_t a = 0; a < scan.azimuths; ++a) {
     const float* row = scan.row(a);
+    // Each row first without a branch per cell (a loop the compiler
+    // vectorizes: all exponent bits set is inf or NaN), then, only where
+    // that finds one, the first such cell for the message.
+    std::uint32_t all_ones = 0;
+    for (std::size_t i = 0; i < scan.bins; ++i)
+      all_ones |= static_cast<std::uint32_t>((std::bit_cast<std::uint32_t>(row[i]) & 0x7F800000u) == 0x7F800000u);
+    if (all_ones == 0) continue;
     for (std::size_t i = 0; i < scan.bins; ++i)
       if (!std::isfinite(row[i]))
         throw InputError("scan cell (azimuth " + std::to_string(a) + ", bin " + std::to_string(i) +

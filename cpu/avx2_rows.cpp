@@ -150,6 +150,18 @@ struct PackedOffsets {
 };
 constexpr PackedOffsets kPackedOffsets{};
 
+// For each set of eight cells, their 0/1 mask bytes (no pdep: microcoded on
+// AMD before Zen 3).
+struct MaskBytes {
+  std::uint64_t of[256];
+  constexpr MaskBytes() : of() {
+    for (unsigned set = 0; set < 256; ++set)
+      for (unsigned b = 0; b < 8; ++b)
+        if ((set >> b) & 1u) of[set] |= std::uint64_t{1} << (8 * b);
+  }
+};
+constexpr MaskBytes kMaskBytes{};
+
 // Appends cells i + b for the set bits b of `open` (16 cells) to list[n..]
 // and returns the new count, without a branch per cell: each eight cells'
 // indices from kPackedOffsets, stored whole (list has room for 8 entries
@@ -794,6 +806,90 @@ void window_extremes_u8(const std::uint8_t* x, std::size_t n, std::size_t t, std
   if (span < t) pass(t - span, n - t + 1);  // two overlapping windows of span cells
 }
 
+// Inclusive scan of four doubles: lane i gets lanes i-1, then i-2..i-3.
+inline __m256d scan_f64(__m256d v) {
+  const __m256d zero = _mm256_setzero_pd();
+  // [0, v0, v1, v2]: the lanes shifted up by one, lane 0 zero.
+  v = _mm256_add_pd(v, _mm256_blend_pd(_mm256_permute4x64_pd(v, 0x90), zero, 0x1));
+  // [0, 0, v0, v1]
+  return _mm256_add_pd(v, _mm256_permute2f128_pd(v, v, 0x08));
+}
+
+void prefix_f64(const double* v, std::size_t n, double* p) {
+  __m256d carry = _mm256_setzero_pd();
+  p[0] = 0;
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8) {  // two blocks a step, one add on the carry chain
+    const __m256d a = scan_f64(_mm256_loadu_pd(v + i)), b = scan_f64(_mm256_loadu_pd(v + i + 4));
+    const __m256d ta = _mm256_permute4x64_pd(a, 0xFF), tb = _mm256_permute4x64_pd(b, 0xFF);
+    _mm256_storeu_pd(p + i + 1, _mm256_add_pd(a, carry));
+    _mm256_storeu_pd(p + i + 5, _mm256_add_pd(b, _mm256_add_pd(carry, ta)));
+    carry = _mm256_add_pd(carry, _mm256_add_pd(ta, tb));
+  }
+  for (; i < n; ++i) p[i + 1] = p[i] + v[i];
+}
+
+template <WindowStat Stat>
+std::size_t prefix_test(const double* v, const double* p, std::size_t lo, std::size_t hi, int train,
+                        int guard, double inv_cells, double a, double b, double prefix_error,
+                        std::uint8_t* mask, std::uint32_t* undecided, std::size_t* count) {
+  const std::size_t t = static_cast<std::size_t>(train), g = static_cast<std::size_t>(guard);
+  const FloatBound bound(train, inv_cells, a, prefix_error);
+  const __m256d inv = _mm256_set1_pd(inv_cells), va = _mm256_set1_pd(a), vb = _mm256_set1_pd(b);
+  const __m256d relative = _mm256_set1_pd(bound.relative), per_end = _mm256_set1_pd(bound.per_end),
+                t_relative = _mm256_set1_pd(bound.threshold_relative), tiny = _mm256_set1_pd(bound.tiny);
+  const __m256d sign = _mm256_set1_pd(-0.0), zero = _mm256_setzero_pd();
+  std::size_t n = *count, done = lo, i = lo;
+  for (; i < hi; i += 8) {  // two vectors of four a step
+    if (i + 8 > hi) {  // one overlapping step instead of a scalar tail
+      if (hi - lo < 8) break;
+      i = hi - 8;
+    }
+    unsigned sure_bits = 0, open = 0;
+    for (std::size_t h = 0; h < 8; h += 4) {
+      const std::size_t c = i + h;
+      const __m256d far_end = _mm256_loadu_pd(p + c + g + t + 1);
+      const __m256d left = _mm256_sub_pd(_mm256_loadu_pd(p + c - g), _mm256_loadu_pd(p + c - g - t));
+      const __m256d right = _mm256_sub_pd(far_end, _mm256_loadu_pd(p + c + g + 1));
+      __m256d z;
+      if constexpr (Stat == WindowStat::sum) z = _mm256_mul_pd(_mm256_add_pd(left, right), inv);
+      else if constexpr (Stat == WindowStat::max_side) z = _mm256_max_pd(_mm256_mul_pd(left, inv), _mm256_mul_pd(right, inv));
+      else z = _mm256_min_pd(_mm256_mul_pd(left, inv), _mm256_mul_pd(right, inv));
+      const __m256d threshold = _mm256_add_pd(_mm256_mul_pd(va, z), vb);
+      const __m256d delta = _mm256_add_pd(
+          _mm256_add_pd(_mm256_mul_pd(relative, _mm256_add_pd(_mm256_andnot_pd(sign, left), _mm256_andnot_pd(sign, right))),
+                        _mm256_mul_pd(per_end, far_end)),
+          _mm256_add_pd(_mm256_mul_pd(t_relative, _mm256_andnot_pd(sign, threshold)), tiny));
+      const __m256d d = _mm256_sub_pd(_mm256_loadu_pd(v + c), threshold);
+      const auto sure = static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(d, delta, _CMP_GT_OQ)));
+      const auto rejected = static_cast<unsigned>(
+          _mm256_movemask_pd(_mm256_cmp_pd(d, _mm256_sub_pd(zero, delta), _CMP_LE_OQ)));
+      sure_bits |= sure << h;
+      open |= (~rejected & ~sure & 0xFu) << h;
+    }
+    __builtin_memcpy(mask + i, &kMaskBytes.of[sure_bits], 8);
+    if (open == 0) {
+      done = i + 8;
+      continue;
+    }
+    if (done > i) open &= ~((1u << (done - i)) - 1u);
+    n = append_cells(undecided, n, i, open);
+    done = i + 8;
+  }
+  *count = n;
+  return i;
+}
+
+std::size_t prefix_test_f64(const double* v, const double* p, std::size_t lo, std::size_t hi, int train,
+                            int guard, WindowStat stat, double inv_cells, double a, double b,
+                            double prefix_error, std::uint8_t* mask, std::uint32_t* undecided,
+                            std::size_t* count) {
+  return with_stat(stat, [&](auto s) {
+    return prefix_test<decltype(s)::value>(v, p, lo, hi, train, guard, inv_cells, a, b, prefix_error, mask,
+                                           undecided, count);
+  });
+}
+
 }  // namespace
 
 const RowOps& avx2_row_ops() {
@@ -801,7 +897,8 @@ const RowOps& avx2_row_ops() {
                           rank_test_u8, rank_edge_u8,    direct_test_f64, line_screen_u16,
                           /*screen_prefix_u16=*/nullptr,   trimmed_screen_u64,
                           window_extremes_u8,              histogram_at_least_u8,
-                          mark_strongest_u8,
+                          mark_strongest_u8,               prefix_f64,
+                          prefix_test_f64,
                           /*screen_raw=*/true};
   return ops;
 }

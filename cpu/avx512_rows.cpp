@@ -517,6 +517,86 @@ std::size_t direct_test_f64(const double* v, std::size_t lo, std::size_t hi, int
   });
 }
 
+// Inclusive scan of eight doubles: lane i gets lanes i-1, i-2..i-3, i-4..i-7.
+inline __m512d scan_f64(__m512d v) {
+  const __m512i zero = _mm512_setzero_si512();
+  v = _mm512_add_pd(v, _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(v), zero, 7)));
+  v = _mm512_add_pd(v, _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(v), zero, 6)));
+  return _mm512_add_pd(v, _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(v), zero, 4)));
+}
+
+void prefix_f64(const double* v, std::size_t n, double* p) {
+  const __m512i last = _mm512_set1_epi64(7);
+  __m512d carry = _mm512_setzero_pd();
+  p[0] = 0;
+  std::size_t i = 0;
+  for (; i + 16 <= n; i += 16) {  // two blocks a step, one add on the carry chain
+    const __m512d a = scan_f64(_mm512_loadu_pd(v + i)), b = scan_f64(_mm512_loadu_pd(v + i + 8));
+    const __m512d ta = _mm512_permutexvar_pd(last, a), tb = _mm512_permutexvar_pd(last, b);
+    _mm512_storeu_pd(p + i + 1, _mm512_add_pd(a, carry));
+    _mm512_storeu_pd(p + i + 9, _mm512_add_pd(b, _mm512_add_pd(carry, ta)));
+    carry = _mm512_add_pd(carry, _mm512_add_pd(ta, tb));
+  }
+  for (; i < n; ++i) p[i + 1] = p[i] + v[i];
+}
+
+template <WindowStat Stat>
+std::size_t prefix_test(const double* v, const double* p, std::size_t lo, std::size_t hi, int train,
+                        int guard, double inv_cells, double a, double b, double prefix_error,
+                        std::uint8_t* mask, std::uint32_t* undecided, std::size_t* count) {
+  const std::size_t t = static_cast<std::size_t>(train), g = static_cast<std::size_t>(guard);
+  const FloatBound bound(train, inv_cells, a, prefix_error);
+  const __m512d inv = _mm512_set1_pd(inv_cells), va = _mm512_set1_pd(a), vb = _mm512_set1_pd(b);
+  const __m512d relative = _mm512_set1_pd(bound.relative), per_end = _mm512_set1_pd(bound.per_end),
+                t_relative = _mm512_set1_pd(bound.threshold_relative), tiny = _mm512_set1_pd(bound.tiny);
+  std::size_t n = *count, done = lo, i = lo;
+  for (; i < hi; i += 8) {
+    if (i + 8 > hi) {  // one overlapping vector instead of a scalar tail
+      if (hi - lo < 8) break;
+      i = hi - 8;
+    }
+    const __m512d far_end = _mm512_loadu_pd(p + i + g + t + 1);
+    const __m512d left = _mm512_sub_pd(_mm512_loadu_pd(p + i - g), _mm512_loadu_pd(p + i - g - t));
+    const __m512d right = _mm512_sub_pd(far_end, _mm512_loadu_pd(p + i + g + 1));
+    __m512d z;
+    if constexpr (Stat == WindowStat::sum) z = _mm512_mul_pd(_mm512_add_pd(left, right), inv);
+    else if constexpr (Stat == WindowStat::max_side) z = _mm512_max_pd(_mm512_mul_pd(left, inv), _mm512_mul_pd(right, inv));
+    else z = _mm512_min_pd(_mm512_mul_pd(left, inv), _mm512_mul_pd(right, inv));
+    const __m512d threshold = _mm512_add_pd(_mm512_mul_pd(va, z), vb);
+    // delta = relative (|L| + |R|) + per_end P_end + t_relative |T| + tiny (FloatBound)
+    const __m512d delta = _mm512_add_pd(
+        _mm512_add_pd(_mm512_mul_pd(relative, _mm512_add_pd(_mm512_abs_pd(left), _mm512_abs_pd(right))),
+                      _mm512_mul_pd(per_end, far_end)),
+        _mm512_add_pd(_mm512_mul_pd(t_relative, _mm512_abs_pd(threshold)), tiny));
+    const __m512d d = _mm512_sub_pd(_mm512_loadu_pd(v + i), threshold);
+    const __mmask8 sure = _mm512_cmp_pd_mask(d, delta, _CMP_GT_OQ);
+    // Kept unless d <= -delta; NaN (never, on finite rows) would be kept for the reference.
+    const __mmask8 kept = static_cast<__mmask8>(~_mm512_cmp_pd_mask(d, _mm512_sub_pd(_mm512_setzero_pd(), delta), _CMP_LE_OQ));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(mask + i),
+                     _mm512_cvtepi64_epi8(_mm512_maskz_mov_epi64(sure, _mm512_set1_epi64(1))));
+    std::uint32_t open = static_cast<std::uint32_t>(kept & ~sure) & 0xFFu;
+    if (open == 0) {
+      done = i + 8;
+      continue;
+    }
+    if (done > i) open &= ~((1u << (done - i)) - 1u);
+    n = append_cells(undecided, n, i, open);
+    done = i + 8;
+  }
+  *count = n;
+  return i;
+}
+
+std::size_t prefix_test_f64(const double* v, const double* p, std::size_t lo, std::size_t hi, int train,
+                            int guard, WindowStat stat, double inv_cells, double a, double b,
+                            double prefix_error, std::uint8_t* mask, std::uint32_t* undecided,
+                            std::size_t* count) {
+  return with_stat(stat, [&](auto s) {
+    return prefix_test<decltype(s)::value>(v, p, lo, hi, train, guard, inv_cells, a, b, prefix_error, mask,
+                                           undecided, count);
+  });
+}
+
 }  // namespace
 
 // TM's window extremes and k-strongest's histogram and mask are AVX2's: on a
@@ -535,13 +615,15 @@ const RowOps& avx512_row_ops(Avx512Screen screen) {
                            /*screen_prefix_u16=*/nullptr, trimmed_screen_u64,
                            avx2_row_ops().window_extremes_u8,
                            avx2_row_ops().histogram_at_least_u8,
-                           avx2_row_ops().mark_strongest_u8, /*screen_raw=*/false};
+                           avx2_row_ops().mark_strongest_u8, prefix_f64, prefix_test_f64,
+                           /*screen_raw=*/false};
   static const RowOps narrow{prefix_u16,   limit_test_u16, prefix_u64,      limit_test_u64,
                              rank_test_u8, rank_edge_u8,   direct_test_f64, avx2_row_ops().line_screen_u16,
                              /*screen_prefix_u16=*/avx2_row_ops().prefix_u16, trimmed_screen_u64,
                              avx2_row_ops().window_extremes_u8,
                              avx2_row_ops().histogram_at_least_u8,
-                             avx2_row_ops().mark_strongest_u8, /*screen_raw=*/false};
+                             avx2_row_ops().mark_strongest_u8, prefix_f64, prefix_test_f64,
+                             /*screen_raw=*/false};
   return screen == Avx512Screen::wide ? wide : narrow;
 }
 

@@ -63,4 +63,25 @@ inline auto with_screen(WindowStat stat, const LineScreen& screen, F f) {
   });
 }
 
+/// prefix_test_f64's error bound (row_ops.hpp): with u = 2^-53, nonnegative
+/// values and every prefix sum up to a window's far end within E = k P_end
+/// of exact (k = `prefix_error`, P_end that end's prefix sum), the side sums
+/// from differences are within 2E + u (L + 2E) of exact and the reference's
+/// sums in order within (number of cells) u of exact, so the two T differ by
+/// at most
+///   delta = relative (|L| + |R|) + per_end P_end + threshold_relative |T| + tiny,
+/// each coefficient here twice what that first-order argument needs (GO and
+/// SO differ by at most one side's error, which CA's bound covers).
+struct FloatBound {
+  double relative, per_end, threshold_relative, tiny;
+  FloatBound(int train, double inv_cells, double a, double prefix_error) {
+    constexpr double u = 0x1p-53;
+    const double scale = (a < 0 ? -a : a) * inv_cells;
+    relative = 2.0 * scale * (2.0 * train + 10.0) * u;
+    per_end = 1.01 * prefix_error * (4.0 * relative + 8.0 * scale);
+    threshold_relative = 8.0 * u;
+    tiny = 0x1p-1000;
+  }
+};
+
 }  // namespace bfar::cpu

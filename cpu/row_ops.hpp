@@ -166,6 +166,23 @@ struct RowOps {
   void (*mark_strongest_u8)(const std::uint8_t* x, std::size_t n, std::uint8_t tau,
                             std::size_t needed, std::uint8_t* mask);
 
+  /// p[0] = 0, p[i+1] = p[0..i] summed in double (any order of additions) for
+  /// i < n: the float rows' prefix sums.
+  void (*prefix_f64)(const double* v, std::size_t n, double* p);
+
+  /// The float rows' fast test, for i in [lo, hi) with full windows, on
+  /// nonnegative mapped values v and their prefix sums p (prefix_f64), each
+  /// within `prefix_error` times itself of the exact sum: the side sums
+  /// as differences of p, Z and T = a Z + b as direct_test_f64 forms them,
+  /// and a bound on how far that T can be from the reference's (its sums in
+  /// order). A cell beyond the bound is decided (mask 1 or 0); the others are
+  /// appended to `undecided` (room for hi - lo + kListSlack, ascending, each
+  /// once), counted in `*undecided_count`, and left to the reference.
+  std::size_t (*prefix_test_f64)(const double* v, const double* p, std::size_t lo, std::size_t hi,
+                                 int train, int guard, WindowStat stat, double inv_cells, double a,
+                                 double b, double prefix_error, std::uint8_t* mask,
+                                 std::uint32_t* undecided, std::size_t* undecided_count);
+
   /// Whether the raw domain takes line_screen_u16 rather than limit_test_u16:
   /// where the ISA has no fast 256-entry lookup (AVX2). AVX-512's permutes
   /// look limit[x] up faster than the screen's float lines decide (7 % on

@@ -9,6 +9,8 @@
 //   * cells whose window is truncated (the range ends) and the vector tails;
 //   * TM, and everything when the threshold or noise maps are requested.
 #include <algorithm>
+#include <bit>
+#include <cmath>
 #include <array>
 #include <limits>
 #include <memory>
@@ -626,10 +628,39 @@ class SimdKernel final : public Kernel {
     }
     reference_maps(row, bins, g0, f0, a, mask, out, window_f64_);
     const double b = c_.detector == DetectorKind::cfar ? 0.0 : c_.offset;
-    const std::size_t done =
-        ops_.direct_test_f64(mapped_.data(), f0, f1, c_.train, c_.guard, stat_,
-                             1.0 / static_cast<double>(cells_in_mean_), c_.scale, b, mask);
+    const double inv = 1.0 / static_cast<double>(cells_in_mean_);
+    const double* v = mapped_.data();
+    std::size_t done;
+    if (const double error = prefix_sums_f64(v, bins); error >= 0.0) {
+      // Window sums from prefix sums, with the cells near their threshold
+      // (beyond the sums' error bound from it: none, mostly) left to the
+      // reference's sums in order, so the mask is still the oracle's.
+      undecided_.resize(bins + kListSlack);
+      std::size_t open = 0;
+      done = ops_.prefix_test_f64(v, p_f64_.data(), f0, f1, c_.train, c_.guard, stat_, inv, c_.scale, b,
+                                  error, mask, undecided_.data(), &open);
+      for (std::size_t k = 0; k < open; ++k)
+        reference_maps(row, bins, undecided_[k], undecided_[k] + 1, a, mask, out, window_f64_);
+    } else {
+      done = ops_.direct_test_f64(v, f0, f1, c_.train, c_.guard, stat_, inv, c_.scale, b, mask);
+    }
     reference_maps(row, bins, done, g1, a, mask, out, window_f64_);
+  }
+
+  // The prefix sums of a row of mapped values into p_f64_, and k with every
+  // entry within k times itself (so within k P_j of every later P_j) of the
+  // exact sum: (n + 16) u, as no entry has more than n + 16 roundings and the
+  // values are nonnegative. -1 where a value has its sign bit set or the
+  // total is not finite (then the window sums are taken in order).
+  double prefix_sums_f64(const double* v, std::size_t bins) {
+    std::uint64_t sign_bits = 0;  // a loop the compiler vectorizes
+    for (std::size_t i = 0; i < bins; ++i) sign_bits |= std::bit_cast<std::uint64_t>(v[i]);
+    if (sign_bits >> 63) return -1.0;
+    p_f64_.resize(bins + 1);
+    ops_.prefix_f64(v, bins, p_f64_.data());
+    const double total = p_f64_[bins];
+    if (!std::isfinite(total)) return -1.0;
+    return 1.1 * static_cast<double>(bins + 16) * 0x1p-53;
   }
 
   void kstrongest_f32(const RowF32& row, std::size_t g0, std::size_t g1, std::uint8_t* mask) {
@@ -740,6 +771,7 @@ class SimdKernel final : public Kernel {
   std::vector<double> mapped_, window_f64_;
   std::vector<std::size_t> candidates_;
   std::vector<Detection> row_points_;  ///< emit()'s scratch, a row of points
+  std::vector<double> p_f64_;          ///< a float row's prefix sums
   /// Where a row's line screen has no sure-detection side (amplitude and power
   /// domains), its detections in [begin, end) are exactly the `count` cells
   /// of undecided_ that the exact test marked, so emit() reads them from the

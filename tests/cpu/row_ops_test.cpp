@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <ostream>
 #include <random>
@@ -198,6 +199,98 @@ TEST_P(WindowExtremesRowOp, AreEveryWindowsMaxAndMin) {
       }
     }
 }
+
+// The float rows' prefix sums and fast test (row_ops.hpp): every prefix sum
+// within the bound the kernel gives the test, and every cell the test
+// decides decided as the reference's sums in order decide it (one running
+// sum through both sides for CA, one per side for GO/SO); the cells it lists
+// include those exactly on their threshold.
+class FloatPrefixRowOp : public LineScreenRowOp {};
+
+// Nonnegative rows: Navtech-like counts as they are (whole numbers, so many
+// cells sit exactly on a CA threshold with a = 1), or mapped to the power
+// domain with a few saturated spikes (a dynamic range of 10^12).
+std::vector<double> float_row(std::mt19937_64& rng, std::size_t n, bool power) {
+  const std::vector<std::uint8_t> counts = test_row(rng, n);
+  std::vector<double> v(n);
+  std::uniform_int_distribution<int> pick(0, 499);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = pick(rng) == 0 ? 250.0 : counts[i];
+    v[i] = power ? to_domain(x, Domain::power) : x;
+  }
+  return v;
+}
+
+TEST_P(FloatPrefixRowOp, DecidesAsTheReferenceSumsInOrderAndListsTheRest) {
+  const RowOps& ops = GetParam().ops();
+  ASSERT_NE(ops.prefix_f64, nullptr);
+  ASSERT_NE(ops.prefix_test_f64, nullptr);
+  std::mt19937_64 rng(43);
+  int decided = 0, listed_total = 0, rows = 0, listed_power = 0;
+  for (const bool power : {false, true})
+    for (const WindowStat stat : {WindowStat::sum, WindowStat::max_side, WindowStat::min_side})
+      for (const int train : {1, 10, 20})
+        for (const double a : {1.0, 0.5, 10.357})
+          for (const double b : {0.0, 20.0}) {
+            ++rows;
+            const std::size_t n = 300 + std::uniform_int_distribution<std::size_t>(0, 200)(rng);
+            const std::vector<double> v = float_row(rng, n, power);
+            std::vector<double> p(n + 2, -7.0);
+            ops.prefix_f64(v.data(), n, p.data());
+            ASSERT_EQ(p[n + 1], -7.0) << GetParam().name << ": wrote past p[n]";
+            const double error = 1.1 * static_cast<double>(n + 16) * 0x1p-53;  // relative, as the kernel's
+            long double exact = 0;
+            for (std::size_t i = 0; i <= n; ++i) {
+              ASSERT_LE(std::abs(static_cast<long double>(p[i]) - exact), error * exact) << GetParam().name << " p[" << i << "]";
+              if (i < n) exact += v[i];
+            }
+            const std::size_t t = static_cast<std::size_t>(train), g = 2, lo = t + g, hi = n - t - g;
+            const int cells = stat == WindowStat::sum ? 2 * train : train;
+            const double inv = 1.0 / cells;
+            std::vector<std::uint8_t> mask(n, 7);
+            std::vector<std::uint32_t> undecided(hi - lo + kListSlack);
+            std::size_t open = 0;
+            ASSERT_EQ(ops.prefix_test_f64(v.data(), p.data(), lo, hi, train, 2, stat, inv, a, b, error,
+                                          mask.data(), undecided.data(), &open),
+                      hi);
+            std::vector<bool> listed(n, false);
+            for (std::size_t k = 0; k < open; ++k) {
+              ASSERT_TRUE(k == 0 || undecided[k] > undecided[k - 1]) << "undecided cells out of order";
+              listed[undecided[k]] = true;
+            }
+            for (std::size_t i = lo; i < hi; ++i) {
+              double left = 0, right = 0;
+              for (std::size_t j = i - g - t; j < i - g; ++j) left += v[j];
+              if (stat == WindowStat::sum) right = left;
+              for (std::size_t j = i + g + 1; j <= i + g + t; ++j) right += v[j];
+              const double z = stat == WindowStat::sum        ? right * inv
+                               : stat == WindowStat::max_side ? std::max(left * inv, right * inv)
+                                                              : std::min(left * inv, right * inv);
+              const bool detection = v[i] > a * z + b;
+              const std::string where = std::string(GetParam().name) + (power ? " power" : " counts") +
+                                        " stat " + std::to_string(static_cast<int>(stat)) + " train " +
+                                        std::to_string(train) + " a " + std::to_string(a) + " b " +
+                                        std::to_string(b) + " cell " + std::to_string(i);
+              if (listed[i]) {
+                ASSERT_EQ(mask[i], 0) << "listed and marked: " << where;
+                ++listed_total;
+                listed_power += power;
+              } else {
+                ASSERT_EQ(mask[i], detection ? 1 : 0) << where;
+                ++decided;
+              }
+            }
+          }
+  EXPECT_GT(rows, 100);
+  EXPECT_GT(listed_total, 0);                 // cells on their threshold are left to the reference
+  // Most listed cells are on their threshold (whole counts) or behind a saturated spike.
+  EXPECT_GT(decided, 10 * listed_total) << listed_power << " listed in power rows";
+}
+
+INSTANTIATE_TEST_SUITE_P(Isas, FloatPrefixRowOp,
+                         testing::Values(Isa{"avx2", cpu_supports_avx2, avx2_row_ops},
+                                         Isa{"avx512_wide", cpu_supports_avx512, avx512_wide}),
+                         [](const testing::TestParamInfo<Isa>& param) { return std::string(param.param.name); });
 
 INSTANTIATE_TEST_SUITE_P(Isas, WindowExtremesRowOp,
                          testing::Values(Isa{"avx2", cpu_supports_avx2, avx2_row_ops},

@@ -369,8 +369,9 @@ TEST_P(BackendParity, OsRangeEndsAtTheTopLevels) {
 }
 
 // float32: a cell may differ from the oracle only if its value lies within
-// a relative 1e-9 of the oracle's threshold (the vector path sums in the same
-// order, so today there are none); differences are counted.
+// a relative 1e-9 of the oracle's threshold (the vector path decides by
+// prefix sums only beyond their error bound and sums the other cells in the
+// oracle's order, so today there are none); differences are counted.
 TEST_P(BackendParity, Float32DiffersOnlyAtTheThreshold) {
   std::mt19937_64 rng(99);
   std::size_t cells = 0, differing = 0;
