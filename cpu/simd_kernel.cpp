@@ -808,12 +808,15 @@ const RowOps& avx512_ops_here() { return avx512_row_ops(avx512_screen_for_this_c
 std::string describe_avx512() {
   return std::string("AVX-512 F+BW: uint16 prefix sums, 32-lane tables (raw), ") +
          (avx512_screen_for_this_cpu() == Avx512Screen::wide
-              ? "512-bit float line screen"
-              : "AVX2's float line screen and prefix sums (amplitude, power)") +
+              ? "512-bit line screen (int16 lines, float beyond 64-cell means)"
+              : "AVX2's line screen and prefix sums (amplitude, power)") +
          ", exact fix-up";
 }
 
-std::string describe_avx2() { return "AVX2: uint16 prefix sums, float line screen, exact fix-up"; }
+std::string describe_avx2() {
+  return "AVX2: uint16 prefix sums, line screen (int16 lines, float beyond 64-cell means or a "
+         "fractional raw a), exact fix-up";
+}
 
 }  // namespace
 

@@ -254,7 +254,7 @@ TEST(Cli, WrongAvx512ScreenWidthIsAnErrorWithoutAHalfTable) {
   EXPECT_TRUE(r.out.empty()) << r.out;
   EXPECT_EQ(r.err_lines(), 1) << r.err;
   EXPECT_NE(r.err.find("BFAR_AVX512_SCREEN: 'wide'"), std::string::npos) << r.err;
-  EXPECT_NE(bfar("backends", "BFAR_AVX512_SCREEN=256").out.find("AVX2's float line screen"), std::string::npos);
+  EXPECT_NE(bfar("backends", "BFAR_AVX512_SCREEN=256").out.find("AVX2's line screen"), std::string::npos);
 }
 
 TEST(Cli, PfaReproducesThePapersColumn) {

@@ -410,7 +410,7 @@ TEST(Avx512Screens, BothGiveTheOraclesMasksAndTheVariableIsChecked) {
   for (const char* width : {"512", "256"}) {
     const test::ScopedEnv forced("BFAR_AVX512_SCREEN", width);
     const std::string described = find_backend("avx512").describe();
-    EXPECT_NE(described.find(width == std::string("512") ? "512-bit float line screen" : "AVX2's float line screen"),
+    EXPECT_NE(described.find(width == std::string("512") ? "512-bit line screen" : "AVX2's line screen"),
               std::string::npos)
         << width << ": " << described;
     for (auto estimator : {EstimatorKind::ca, EstimatorKind::go, EstimatorKind::so})
