@@ -16,34 +16,39 @@ std::vector<Estimator> estimators_by_cells(const DetectorConfig& c) {
   return out;
 }
 
-std::array<std::uint64_t, 256> mean_limits(const DetectorConfig& c, const DomainTable& t, int m) {
+namespace {
+
+// limit[x] of a mean over m cells, each entry found by search(u_max, value[x],
+// threshold, x): count_below from scratch, or from a guess.
+template <class Search>
+std::array<std::uint64_t, 256> limits_of(const DetectorConfig& c, const DomainTable& t, int m,
+                                         const Search& search) {
   const double factor = mean_factor(t, static_cast<std::size_t>(m));
   const auto threshold = [&](std::uint64_t u) {
     return threshold_of(c, static_cast<double>(u) * factor);
   };
   const std::uint64_t u_max = t.fixed[255] * static_cast<std::uint64_t>(m);
   std::array<std::uint64_t, 256> limit{};
-  for (int x = 0; x < 256; ++x)
-    limit[static_cast<std::size_t>(x)] =
-        count_below(u_max, t.value[static_cast<std::size_t>(x)], threshold);
+  for (std::size_t x = 0; x < 256; ++x) limit[x] = search(u_max, t.value[x], threshold, x);
   return limit;
+}
+
+}  // namespace
+
+std::array<std::uint64_t, 256> mean_limits(const DetectorConfig& c, const DomainTable& t, int m) {
+  return limits_of(c, t, m, [](std::uint64_t u_max, double v, const auto& threshold, std::size_t) {
+    return count_below(u_max, v, threshold);
+  });
 }
 
 std::array<std::uint64_t, 256> mean_limits_near(const DetectorConfig& c, const DomainTable& t, int m,
                                                 const std::array<std::uint64_t, 256>& near, int near_m) {
-  const double factor = mean_factor(t, static_cast<std::size_t>(m));
-  const auto threshold = [&](std::uint64_t u) {
-    return threshold_of(c, static_cast<double>(u) * factor);
-  };
-  const std::uint64_t u_max = t.fixed[255] * static_cast<std::uint64_t>(m);
   const double scale = static_cast<double>(m) / static_cast<double>(near_m);
-  std::array<std::uint64_t, 256> limit{};
-  for (std::size_t x = 0; x < 256; ++x) {
+  return limits_of(c, t, m, [&](std::uint64_t u_max, double v, const auto& threshold, std::size_t x) {
     const double guess = static_cast<double>(near[x]) * scale;
     const std::uint64_t start = guess >= static_cast<double>(u_max) ? u_max : static_cast<std::uint64_t>(guess);
-    limit[x] = count_below_near(u_max, t.value[x], threshold, start);
-  }
-  return limit;
+    return count_below_near(u_max, v, threshold, start);
+  });
 }
 
 std::array<int, 256> rank_levels(const DetectorConfig& c, const DomainTable& t) {

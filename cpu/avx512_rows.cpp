@@ -137,17 +137,15 @@ std::size_t line_screen(const std::uint8_t* x, const std::uint16_t* p, std::size
                         std::size_t hi, int train, int guard, const LineScreen& screen,
                         std::uint8_t* mask, std::uint32_t* undecided, std::size_t* count) {
   const std::size_t t = static_cast<std::size_t>(train), g = static_cast<std::size_t>(guard);
-  __m512 slope[Lines], keep_above[Lines];
+  __m512 slope[Lines], keep_above[Lines];        // the float lines
+  __m512i u_times[Lines], int_keep_above[Lines];  // the integer ones
   for (int k = 0; k < Lines; ++k) {
     slope[k] = _mm512_set1_ps(screen.slope[k]);
     keep_above[k] = _mm512_set1_ps(screen.keep_above[k]);
-  }
-  const __m512 detect_above = _mm512_set1_ps(screen.detect_above);
-  __m512i u_times[Lines], int_keep_above[Lines];
-  for (int k = 0; k < Lines; ++k) {
     u_times[k] = _mm512_set1_epi16(screen.u_times[k]);
     int_keep_above[k] = _mm512_set1_epi16(screen.int_keep_above[k]);
   }
+  const __m512 detect_above = _mm512_set1_ps(screen.detect_above);
   const __m512i x_scale = _mm512_set1_epi16(screen.x_scale);
   const __m512i int_detect_above = _mm512_set1_epi16(screen.int_detect_above);
   const __m512i one = _mm512_set1_epi8(1);

@@ -9,9 +9,9 @@
 //   * cells whose window is truncated (the range ends) and the vector tails;
 //   * TM, and everything when the threshold or noise maps are requested.
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
-#include <array>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -631,14 +631,17 @@ class SimdKernel final : public Kernel {
     const double inv = 1.0 / static_cast<double>(cells_in_mean_);
     const double* v = mapped_.data();
     std::size_t done;
-    if (const double error = prefix_sums_f64(v, bins); error >= 0.0) {
+    if (prefix_sums_f64(v, bins)) {
       // Window sums from prefix sums, with the cells near their threshold
       // (beyond the sums' error bound from it: none, mostly) left to the
       // reference's sums in order, so the mask is still the oracle's.
       undecided_.resize(bins + kListSlack);
       std::size_t open = 0;
+      // Every prefix sum is within (n + 16) u of itself of the exact sum: no
+      // entry has more than n + 16 roundings, and the values are nonnegative.
+      const double prefix_error = 1.1 * static_cast<double>(bins + 16) * 0x1p-53;
       done = ops_.prefix_test_f64(v, p_f64_.data(), f0, f1, c_.train, c_.guard, stat_, inv, c_.scale, b,
-                                  error, mask, undecided_.data(), &open);
+                                  prefix_error, mask, undecided_.data(), &open);
       for (std::size_t k = 0; k < open; ++k)
         reference_maps(row, bins, undecided_[k], undecided_[k] + 1, a, mask, out, window_f64_);
     } else {
@@ -647,20 +650,16 @@ class SimdKernel final : public Kernel {
     reference_maps(row, bins, done, g1, a, mask, out, window_f64_);
   }
 
-  // The prefix sums of a row of mapped values into p_f64_, and k with every
-  // entry within k times itself (so within k P_j of every later P_j) of the
-  // exact sum: (n + 16) u, as no entry has more than n + 16 roundings and the
-  // values are nonnegative. -1 where a value has its sign bit set or the
-  // total is not finite (then the window sums are taken in order).
-  double prefix_sums_f64(const double* v, std::size_t bins) {
+  // The prefix sums of a row of mapped values into p_f64_; false where a
+  // value has its sign bit set or the total is not finite (then the window
+  // sums are taken in order).
+  bool prefix_sums_f64(const double* v, std::size_t bins) {
     std::uint64_t sign_bits = 0;  // a loop the compiler vectorizes
     for (std::size_t i = 0; i < bins; ++i) sign_bits |= std::bit_cast<std::uint64_t>(v[i]);
-    if (sign_bits >> 63) return -1.0;
+    if (sign_bits >> 63) return false;
     p_f64_.resize(bins + 1);
     ops_.prefix_f64(v, bins, p_f64_.data());
-    const double total = p_f64_[bins];
-    if (!std::isfinite(total)) return -1.0;
-    return 1.1 * static_cast<double>(bins + 16) * 0x1p-53;
+    return std::isfinite(p_f64_[bins]);
   }
 
   void kstrongest_f32(const RowF32& row, std::size_t g0, std::size_t g1, std::uint8_t* mask) {

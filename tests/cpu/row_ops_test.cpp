@@ -287,28 +287,20 @@ TEST_P(FloatPrefixRowOp, DecidesAsTheReferenceSumsInOrderAndListsTheRest) {
   EXPECT_GT(decided, 10 * listed_total) << listed_power << " listed in power rows";
 }
 
-INSTANTIATE_TEST_SUITE_P(Isas, FloatPrefixRowOp,
-                         testing::Values(Isa{"avx2", cpu_supports_avx2, avx2_row_ops},
-                                         Isa{"avx512_wide", cpu_supports_avx512, avx512_wide}),
-                         [](const testing::TestParamInfo<Isa>& param) { return std::string(param.param.name); });
+// Every ISA table, and the name of each in the test names.
+const Isa kAvx2{"avx2", cpu_supports_avx2, avx2_row_ops};
+const Isa kAvx512Wide{"avx512_wide", cpu_supports_avx512, avx512_wide};
+const Isa kAvx512Avx2Screen{"avx512_avx2screen", cpu_supports_avx512, avx512_narrow};
+std::string isa_name(const testing::TestParamInfo<Isa>& param) { return param.param.name; }
 
-INSTANTIATE_TEST_SUITE_P(Isas, WindowExtremesRowOp,
-                         testing::Values(Isa{"avx2", cpu_supports_avx2, avx2_row_ops},
-                                         Isa{"avx512_wide", cpu_supports_avx512, avx512_wide},
-                                         Isa{"avx512_avx2screen", cpu_supports_avx512, avx512_narrow}),
-                         [](const testing::TestParamInfo<Isa>& param) { return std::string(param.param.name); });
-
-INSTANTIATE_TEST_SUITE_P(Isas, PrefixSumsRowOp,
-                         testing::Values(Isa{"avx2", cpu_supports_avx2, avx2_row_ops},
-                                         Isa{"avx512_wide", cpu_supports_avx512, avx512_wide},
-                                         Isa{"avx512_avx2screen", cpu_supports_avx512, avx512_narrow}),
-                         [](const testing::TestParamInfo<Isa>& param) { return std::string(param.param.name); });
-
-INSTANTIATE_TEST_SUITE_P(Isas, LineScreenRowOp,
-                         testing::Values(Isa{"avx2", cpu_supports_avx2, avx2_row_ops},
-                                         Isa{"avx512_wide", cpu_supports_avx512, avx512_wide},
-                                         Isa{"avx512_avx2screen", cpu_supports_avx512, avx512_narrow}),
-                         [](const testing::TestParamInfo<Isa>& param) { return std::string(param.param.name); });
+// The float ops are the same in both AVX-512 tables.
+INSTANTIATE_TEST_SUITE_P(Isas, FloatPrefixRowOp, testing::Values(kAvx2, kAvx512Wide), isa_name);
+INSTANTIATE_TEST_SUITE_P(Isas, WindowExtremesRowOp, testing::Values(kAvx2, kAvx512Wide, kAvx512Avx2Screen),
+                         isa_name);
+INSTANTIATE_TEST_SUITE_P(Isas, PrefixSumsRowOp, testing::Values(kAvx2, kAvx512Wide, kAvx512Avx2Screen),
+                         isa_name);
+INSTANTIATE_TEST_SUITE_P(Isas, LineScreenRowOp, testing::Values(kAvx2, kAvx512Wide, kAvx512Avx2Screen),
+                         isa_name);
 
 }  // namespace
 }  // namespace bfar::cpu
