@@ -1,15 +1,15 @@
 # Benchmark cases shared by the Google Benchmark suites and `bfar bench`: a
 # library of the project's own programs, neither installed nor exported (so a
 # consumer of the package never needs Google Benchmark). The PUBLIC_HEADERS
-# list is what those programs may include; rng.hpp and capture_reporter.hpp
-# are private to the library.
+# list is what those programs may include; capture_reporter.hpp is private to
+# the library. The input scans come from the simulator (bfar::sim).
 find_package(benchmark REQUIRED)
 bfar_library(bench INTERNAL SOURCES
   capture_reporter.cpp
   cases.cpp
   machine.cpp
   naive_detector.cpp
-  navtech_scan.cpp
+  input_scans.cpp
   report.cpp
   roofline.cpp
   suite.cpp
@@ -19,12 +19,12 @@ bfar_library(bench INTERNAL SOURCES
   cases.hpp
   machine.hpp
   naive_detector.hpp
-  navtech_scan.hpp
+  input_scans.hpp
   report.hpp
   roofline.hpp
   suite.hpp
   system_info.hpp
-  DEPS bfar::detector bfar::io benchmark::benchmark)
+  DEPS bfar::detector bfar::io bfar::sim benchmark::benchmark)
 # Record the build flags in the benchmark's machine description.
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bfar_build_type)
 target_compile_definitions(bfar_bench PRIVATE

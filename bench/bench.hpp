@@ -8,7 +8,7 @@
 //             a copy of the window), compare (naive_detector.hpp);
 //   roofline  the memory floor: memcpy of the scan's bytes in and of a
 //             mask-sized buffer out (roofline.hpp).
-// Inputs are realistic Navtech-like scans (navtech_scan.hpp) built before the
+// Inputs are simulated scans with real statistics (input_scans.hpp) built before the
 // timed loops and rotated: a pool of distinct scans larger than the last-level
 // cache, one scan (or one batch) per iteration, so they are not cache-resident.
 //
@@ -26,7 +26,7 @@
 #include "bfar/bench/cases.hpp"
 #include "bfar/bench/machine.hpp"
 #include "bfar/bench/naive_detector.hpp"
-#include "bfar/bench/navtech_scan.hpp"
+#include "bfar/bench/input_scans.hpp"
 #include "bfar/bench/report.hpp"
 #include "bfar/bench/roofline.hpp"
 #include "bfar/bench/suite.hpp"

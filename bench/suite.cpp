@@ -47,9 +47,9 @@ std::size_t default_pool_bytes() {
 
 namespace {
 
-/// Distinct base scans; the pool's other scans are their azimuth rotations.
+/// Distinct base scans (consecutive simulated ones); the pool's other scans
+/// are their azimuth rotations.
 constexpr std::size_t kBaseScans = 8;
-constexpr std::uint64_t kSeed = 20240607;
 
 }  // namespace
 
@@ -97,8 +97,8 @@ struct Suite::State {
   /// the recorded ones) rotated by a multiple of 37 azimuths (coprime with
   /// 400), so every pool scan is distinct.
   const std::uint8_t* pool_row(std::size_t k, std::size_t a) {
-    const std::size_t n = recorded ? base.size() : kBaseScans;
-    while (base.size() < std::min(n, k + 1)) base.push_back(make_navtech_scan(kSeed + base.size()));
+    if (base.empty()) base = simulated_scans(kBaseScans);
+    const std::size_t n = base.size();
     const std::size_t shift = (k / n) * 37 % kAzimuths;
     return base[k % n].row((a + shift) % kAzimuths);
   }

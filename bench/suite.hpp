@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "bfar/bench/cases.hpp"
-#include "bfar/bench/navtech_scan.hpp"
+#include "bfar/bench/input_scans.hpp"
 
 namespace bfar::bench {
 

@@ -102,9 +102,10 @@ foreach(mode find_package add_subdirectory)
   set_tests_properties(consumer_${mode} PROPERTIES TIMEOUT 900 LABELS consumer COST 1000)
 endforeach()
 
-# The benchmark's naive peer detects what the library detects.
+# The benchmark's input has real statistics; its naive peer detects what the library detects.
 if(TARGET bfar_bench)
-  bfar_test(bench_tests SOURCES bench/naive_detector_test.cpp bench/recorded_input_test.cpp
+  bfar_test(bench_tests SOURCES bench/input_scans_test.cpp bench/naive_detector_test.cpp
+            bench/recorded_input_test.cpp
             DEPS bfar::bench)
   target_compile_definitions(bench_tests PRIVATE BFAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -4,12 +4,13 @@
 // values in double instead of exact fixed point, up to cells at the threshold.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <string>
 
 #include "bfar/bench/cases.hpp"
 #include "bfar/bench/naive_detector.hpp"
-#include "bfar/bench/navtech_scan.hpp"
+#include "bfar/bench/input_scans.hpp"
 #include "bfar/core/error.hpp"
 #include "bfar/detector/detector.hpp"
 #include "bfar/detector/registry.hpp"
@@ -23,11 +24,22 @@ std::size_t differing_cells(const Detections& a, const Detections& b) {
   return n;
 }
 
+/// The first 100 azimuths of the benchmark's first input scan.
+const ScanU8& input_scan() {
+  static const ScanU8 scan = [] {
+    const ScanU8 full = simulated_scans(1).front();
+    ScanU8 part = ScanU8::zeros(100, full.bins);
+    std::copy_n(full.data.begin(), part.data.size(), part.data.begin());
+    return part;
+  }();
+  return scan;
+}
+
 class NaivePeer : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(NaivePeer, DetectsWhatTheOracleDetects) {
   const Case& c = find_case(GetParam());
-  const ScanU8 scan = make_navtech_scan(11, 100);
+  const ScanU8& scan = input_scan();
   Detector oracle(c.config, scalar_backend(), kBenchRequest);
   NaiveDetector naive(c.config);
   Detections expected, actual;
