@@ -5,6 +5,7 @@
 set(BFAR_CL_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/kernels/common.cl
   ${CMAKE_CURRENT_SOURCE_DIR}/kernels/detect_u8.cl
+  ${CMAKE_CURRENT_SOURCE_DIR}/kernels/tm_u8.cl
   ${CMAKE_CURRENT_SOURCE_DIR}/kernels/detect_f64.cl)
 set(BFAR_CL_GENERATED ${CMAKE_CURRENT_BINARY_DIR}/cl_sources.cpp)
 string(REPLACE ";" "|" BFAR_CL_SOURCE_LIST "${BFAR_CL_SOURCES}")

@@ -120,6 +120,10 @@ class ClKernel final : public OpenClKernel {
       k_os_u8_ = clCreateKernel(p, "os_u8_tiles", &status);
       check(status, "clCreateKernel(os_u8_tiles)");
     }
+    if (tables_.mode == U8Mode::tm) {
+      k_tm_u8_ = clCreateKernel(p, "tm_u8_tiles", &status);
+      check(status, "clCreateKernel(tm_u8_tiles)");
+    }
     if (fp64_) {
       k_f64_ = clCreateKernel(p, "detect_f64", &status);
       check(status, "clCreateKernel(detect_f64)");
@@ -177,10 +181,10 @@ class ClKernel final : public OpenClKernel {
   }
 
   void release() noexcept {
-    for (cl_kernel k : {k_u8_, k_os_u8_, k_f64_, k_f64_tiles_})
+    for (cl_kernel k : {k_u8_, k_os_u8_, k_tm_u8_, k_f64_, k_f64_tiles_})
       if (k != nullptr) clReleaseKernel(k);
     if (queue_ != nullptr) clReleaseCommandQueue(queue_);
-    k_u8_ = k_os_u8_ = k_f64_ = k_f64_tiles_ = nullptr;
+    k_u8_ = k_os_u8_ = k_tm_u8_ = k_f64_ = k_f64_tiles_ = nullptr;
     queue_ = nullptr;
   }
 
@@ -269,6 +273,18 @@ class ClKernel final : public OpenClKernel {
       set_arg(k, 10, static_cast<cl_int>(2 * c_.train <= 255 && os_levels_ok_ ? 1 : 0));
       set_arg(k, 11, level8_.get());
       set_arg(k, 12, static_cast<cl_int>(never_max_));
+      return k;
+    }
+    if (k_tm_u8_ != nullptr) {
+      cl_kernel k = k_tm_u8_;
+      set_arg(k, 2, off);
+      set_arg(k, 3, info);
+      set_arg(k, 5, fixed_.get());
+      set_arg(k, 6, limit_.get());
+      set_arg(k, 7, per_n_.get());
+      set_window(k, 8);
+      // Raw domain (fixed[x] == x) with 2*train cells of 255 in 32 bits: uint lanes.
+      set_arg(k, 11, static_cast<cl_int>(c_.domain == Domain::raw && c_.train <= (1 << 23) ? 1 : 0));
       return k;
     }
     cl_kernel k = k_u8_;
@@ -457,10 +473,10 @@ class ClKernel final : public OpenClKernel {
   // Row kernels: one work item per row, one row per work-group (rows are
   // independent, and small groups let a CPU device spread them over all its
   // cores). Tile kernels: dimension 0 the tiles of a row (common.cl: 32
-  // cells for os_u8_tiles, 16 for detect_f64_tiles; padded to whole
+  // cells for os_u8_tiles, 16 for tm_u8_tiles and detect_f64_tiles; padded to whole
   // work-groups, the extra ones return), dimension 1 the rows.
   void launch(cl_kernel k, std::size_t row0, std::size_t row1, cl_event* done) {
-    if (k != k_os_u8_ && k != k_f64_tiles_) {
+    if (k != k_os_u8_ && k != k_tm_u8_ && k != k_f64_tiles_) {
       const std::size_t offset = row0, global = row1 - row0, local = 1;
       check(clEnqueueNDRangeKernel(queue_, k, 1, &offset, &global, &local, 0, nullptr, done),
             "clEnqueueNDRangeKernel");
@@ -539,7 +555,8 @@ class ClKernel final : public OpenClKernel {
   std::size_t local_mem_bytes_ = 0;  ///< the prefix must fit in local memory
   U8Tables tables_;
   cl_command_queue queue_ = nullptr;
-  cl_kernel k_u8_ = nullptr, k_os_u8_ = nullptr, k_f64_ = nullptr, k_f64_tiles_ = nullptr;
+  cl_kernel k_u8_ = nullptr, k_os_u8_ = nullptr, k_tm_u8_ = nullptr, k_f64_ = nullptr,
+            k_f64_tiles_ = nullptr;
   std::size_t max_bins_ = 0;  ///< longest row of the batch
   DeviceBuffer level8_;       ///< OS: max(q, 0) as bytes
   int never_max_ = -1;        ///< OS: the largest x with q[x] = -1

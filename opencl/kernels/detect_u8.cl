@@ -1,6 +1,7 @@
 // uint8 scans. detect_u8: one work item per row (scan x azimuth) of a whole
-// batch, for CA/GO/SO (sliding or prefix sums), TM, fixed and k-strongest;
-// os_u8_tiles: OS, one work item per tile of 32 cells (common.cl).
+// batch, for CA/GO/SO (sliding or prefix sums), fixed and k-strongest;
+// os_u8_tiles: OS, one work item per tile of 32 cells (common.cl); TM is
+// tm_u8.cl's.
 //
 // Every test but one is an integer comparison against tables the host built
 // with the reference arithmetic (opencl/cl_tables.cpp), so masks are
@@ -243,38 +244,7 @@ kernel void detect_u8(global const uchar* in, global uchar* mask, global const u
     return;
   }
 
-  // MODE_TM: a sliding histogram of the window; the kept cells' exact sum
-  // is read off it in ascending order.
-  uint histogram[256];
-  for (int v = 0; v < 256; ++v) histogram[v] = 0;
-  WINDOW(g0);
-  uint clb = lb, cle = lb, crb = rb, cre = rb;
-  for (uint i = g0; i < g1; ++i) {
-    WINDOW(i);
-    while (cle < le) histogram[x[cle++]]++;
-    while (clb < lb) histogram[x[clb++]]--;
-    while (cre < re) histogram[x[cre++]]++;
-    while (crb < rb) histogram[x[crb++]]--;
-    const uint n = (le - lb) + (re - rb);
-    uchar hit = 0;
-    if (n >= min_cells) {
-      const uint lo = (uint)per_n[2u * n], hi = (uint)per_n[2u * n + 1u];
-      const uint kept = n - lo - hi;
-      uint skip = lo, take = kept;
-      ulong sum = 0;
-      for (int v = 0; v < 256 && take > 0u; ++v) {
-        uint c = histogram[v];
-        const uint s = min(c, skip);
-        skip -= s;
-        c -= s;
-        const uint t = min(c, take);
-        take -= t;
-        sum += fixed[v] * (ulong)t;
-      }
-      hit = sum < limit[kept * 256u + x[i]];
-    }
-    m[i] = hit;
-  }
+  // MODE_TM and MODE_OS are the tile kernels' (tm_u8.cl, os_u8_tiles).
 }
 
 // OS, one cell: the rank-th smallest training cell is <= q[x] iff at least
