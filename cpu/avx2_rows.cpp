@@ -772,6 +772,56 @@ std::size_t trimmed_screen_u64(const std::uint8_t* x, const std::uint64_t* p, co
   return i;
 }
 
+// TM's screen in the raw domain on uint16 lanes, 16 cells a step
+// (row_ops.hpp): totals as differences of the uint16 prefix sums, the
+// trims' bounds as trims * extreme (exact: every value < 2^16), the limits
+// gathered from a 32-bit table. a >= b on unsigned words: max(a, b) == a.
+std::size_t trimmed_screen_u16(const std::uint8_t* x, const std::uint16_t* p, const std::uint8_t* side_max,
+                               const std::uint8_t* side_min, std::size_t lo, std::size_t hi, int train,
+                               int guard, std::uint16_t trims, const std::uint32_t* limit,
+                               std::uint8_t* mask, std::uint32_t* undecided, std::size_t* count) {
+  const std::size_t t = static_cast<std::size_t>(train), g = static_cast<std::size_t>(guard);
+  const auto bytes16 = [](const std::uint8_t* b) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(b)); };
+  const __m256i scale = _mm256_set1_epi16(static_cast<short>(trims));
+  const auto table = reinterpret_cast<const int*>(limit);
+  std::size_t n = *count, done = lo, i = lo;
+  for (; i < hi; i += 16) {
+    if (i + 16 > hi) {  // one overlapping vector instead of a scalar tail
+      if (hi - lo < 16) break;
+      i = hi - 16;
+    }
+    const std::size_t left = i - g - t, right = i + g + 1;
+    const __m256i total = _mm256_add_epi16(_mm256_sub_epi16(load16(p + left + t), load16(p + left)),
+                                           _mm256_sub_epi16(load16(p + right + t), load16(p + right)));
+    const __m256i top = _mm256_cvtepu8_epi16(_mm_max_epu8(bytes16(side_max + left), bytes16(side_max + right)));
+    const __m256i bottom = _mm256_cvtepu8_epi16(_mm_min_epu8(bytes16(side_min + left), bytes16(side_min + right)));
+    const __m128i cut = bytes16(x + i);
+    const __m256i lim_lo = _mm256_i32gather_epi32(table, _mm256_cvtepu8_epi32(cut), 4);
+    const __m256i lim_hi = _mm256_i32gather_epi32(table, _mm256_cvtepu8_epi32(_mm_srli_si128(cut, 8)), 4);
+    // packus works within 128-bit lanes: cells 0-3, 8-11, 4-7, 12-15, put back in order.
+    const __m256i lim = _mm256_permute4x64_epi64(_mm256_packus_epi32(lim_lo, lim_hi), 0xD8);
+    const __m256i lower = _mm256_subs_epu16(total, _mm256_mullo_epi16(top, scale));  // 0 where negative
+    const __m256i upper = _mm256_sub_epi16(total, _mm256_mullo_epi16(bottom, scale));
+    const __m256i rejected = _mm256_cmpeq_epi16(_mm256_max_epu16(lower, lim), lower);  // lower >= lim
+    const __m256i not_sure = _mm256_cmpeq_epi16(_mm256_max_epu16(upper, lim), upper);  // upper >= lim
+    const __m256i sure = _mm256_andnot_si256(not_sure, _mm256_set1_epi16(-1));
+    // Words to bytes in order (packs within lanes, then the lanes' halves joined).
+    const __m256i packed = _mm256_permute4x64_epi64(_mm256_packs_epi16(sure, rejected), 0xD8);
+    const __m128i sure8 = _mm256_castsi256_si128(packed), rejected8 = _mm256_extracti128_si256(packed, 1);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(mask + i), _mm_and_si128(sure8, _mm_set1_epi8(1)));
+    std::uint32_t open = ~static_cast<std::uint32_t>(_mm_movemask_epi8(_mm_or_si128(sure8, rejected8))) & 0xFFFFu;
+    if (open == 0) {
+      done = i + 16;
+      continue;
+    }
+    if (done > i) open &= ~((1u << (done - i)) - 1u);  // cells an overlapping step repeats
+    n = append_cells(undecided, n, i, open);
+    done = i + 16;
+  }
+  *count = n;
+  return i;
+}
+
 // Window extremes by doubling (row_ops.hpp): after the pass of span s, high[j]
 // is the max of x[j .. j + 2s); with P the largest power of two <= t, the
 // t-cell max is that of two overlapping P-cell windows, high[j] and
@@ -894,7 +944,7 @@ const RowOps& avx2_row_ops() {
   static const RowOps ops{prefix_u16,   limit_test_u16,  prefix_u64,     limit_test_u64,
                           rank_test_u8, rank_edge_u8,    direct_test_f64, line_screen_u16,
                           /*screen_prefix_u16=*/nullptr,   trimmed_screen_u64,
-                          window_extremes_u8,              histogram_at_least_u8,
+                          trimmed_screen_u16,              window_extremes_u8,              histogram_at_least_u8,
                           mark_strongest_u8,               prefix_f64,
                           prefix_test_f64,
                           /*screen_raw=*/true};

@@ -149,6 +149,18 @@ struct RowOps {
                                     std::uint8_t* mask, std::uint32_t* undecided,
                                     std::size_t* undecided_count);
 
+  /// TM's screen where fixed[x] = x (the raw domain) and every sum, trims *
+  /// 255 and limit fits 16 bits: trimmed_screen_u64's tests on the uint16
+  /// prefix sums p (prefix_u16), with dropped[v] = trims * v, `limit` (256
+  /// entries, each < 2^16) as 32-bit words; undecided cells appended with
+  /// room for hi - lo + kListSlack (whole vectors are stored past the count).
+  std::size_t (*trimmed_screen_u16)(const std::uint8_t* x, const std::uint16_t* p,
+                                    const std::uint8_t* side_max, const std::uint8_t* side_min,
+                                    std::size_t lo, std::size_t hi, int train, int guard,
+                                    std::uint16_t trims, const std::uint32_t* limit,
+                                    std::uint8_t* mask, std::uint32_t* undecided,
+                                    std::size_t* undecided_count);
+
   /// The extremes of every t-cell window (t >= 1): high[j] = max and low[j] =
   /// min of x[j .. j + t) for every j with j + t <= n (entries beyond are
   /// unspecified; both have room for n).

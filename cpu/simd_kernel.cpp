@@ -190,6 +190,10 @@ class SimdKernel final : public Kernel {
         limit64_ = reference::mean_limits(c_, table_, c_.full_window_cells() - full.trim_lo - full.trim_hi);
         const auto dropped = static_cast<std::uint64_t>(full.trim_lo + full.trim_hi);
         for (std::size_t v = 0; v < 256; ++v) dropped_fixed_[v] = dropped * table_.fixed[v];
+        // Raw domain (fixed[x] = x) with windows of at most 254 cells: every
+        // total, trims * 255 and limit (<= kept * 255 + 1) fits 16 bits.
+        trimmed16_ = c_.domain == Domain::raw && small_window && ops_.trimmed_screen_u16 != nullptr;
+        for (std::size_t v = 0; v < 256; ++v) limit32_[v] = static_cast<std::uint32_t>(limit64_[v]);
         break;
       }
       case U8Path::reference: break;
@@ -413,23 +417,29 @@ class SimdKernel final : public Kernel {
       std::fill(mask + f0, mask + f1, std::uint8_t{0});
       return f1;
     }
-    const std::uint64_t* fixed = table_.fixed.data();
-    p64_.resize(bins + 1);
-    ops_.prefix_u64(x, bins, fixed, p64_.data());
-    const std::uint64_t* p = p64_.data();
     // Extremes of every t-cell side window [j, j + t).
     side_max_.resize(bins);
     side_min_.resize(bins);
     ops_.window_extremes_u8(x, bins, t, side_max_.data(), side_min_.data());
-    undecided_.resize(bins);
-    std::size_t open = 0;
-    std::size_t i = ops_.trimmed_screen_u64(x, p, side_max_.data(), side_min_.data(), f0, f1, c_.train,
-                                            c_.guard, dropped_fixed_.data(), limit64_.data(), mask,
-                                            undecided_.data(), &open);
-    trimmed_undecided_u8(x, p, undecided_.data(), open, lo, hi, mask);
+    undecided_.resize(bins + kListSlack);
+    std::size_t open = 0, i;
+    if (trimmed16_) {
+      p16_.resize(bins + 1);
+      ops_.prefix_u16(x, bins, p16_.data());
+      i = ops_.trimmed_screen_u16(x, p16_.data(), side_max_.data(), side_min_.data(), f0, f1, c_.train,
+                                  c_.guard, static_cast<std::uint16_t>(lo + hi), limit32_.data(), mask,
+                                  undecided_.data(), &open);
+    } else {
+      p64_.resize(bins + 1);
+      ops_.prefix_u64(x, bins, table_.fixed.data(), p64_.data());
+      i = ops_.trimmed_screen_u64(x, p64_.data(), side_max_.data(), side_min_.data(), f0, f1, c_.train,
+                                  c_.guard, dropped_fixed_.data(), limit64_.data(), mask,
+                                  undecided_.data(), &open);
+    }
+    trimmed_undecided_u8(x, undecided_.data(), open, lo, hi, mask);
     for (; i < f1; ++i) {  // a region narrower than the ISA's vector
       const std::size_t left = i - g - t, right = i + g + 1;
-      const std::uint64_t total = (p[left + t] - p[left]) + (p[right + t] - p[right]);
+      const std::uint64_t total = trimmed_total(left, right);
       const std::uint64_t most = dropped_fixed_[std::max(side_max_[left], side_max_[right])];
       const std::uint64_t least = dropped_fixed_[std::min(side_min_[left], side_min_[right])];
       const std::uint64_t limit = limit64_[x[i]];  // a detection iff S < limit
@@ -447,9 +457,10 @@ class SimdKernel final : public Kernel {
   // The screen's undecided TM cells (ascending, full windows): S from the
   // window's histogram, moved from the previous cell's a cell at a time
   // when that is closer than a side (undecided cells come in runs), built
-  // afresh otherwise; the histogram is left empty. Totals from p (prefix_u64).
-  void trimmed_undecided_u8(const std::uint8_t* x, const std::uint64_t* p, const std::uint32_t* cells,
-                            std::size_t n, std::uint32_t lo, std::uint32_t hi, std::uint8_t* mask) {
+  // afresh otherwise; the histogram is left empty. Totals from the prefix
+  // sums of the screen (trimmed_total).
+  void trimmed_undecided_u8(const std::uint8_t* x, const std::uint32_t* cells, std::size_t n,
+                            std::uint32_t lo, std::uint32_t hi, std::uint8_t* mask) {
     const std::size_t t = static_cast<std::size_t>(c_.train), g = static_cast<std::size_t>(c_.guard);
     const auto window = [&](std::size_t c, auto op) {
       for (std::size_t j = c - g - t; j < c - g; ++j) op(x[j]);
@@ -470,10 +481,22 @@ class SimdKernel final : public Kernel {
         if (k > 0) window(cells[k - 1], erase);
         window(c, insert);
       }
-      const std::uint64_t total = (p[c - g] - p[c - g - t]) + (p[c + g + t + 1] - p[c + g + 1]);
-      mask[c] = trimmed_.trimmed(total, lo, hi) < limit64_[x[c]];
+      mask[c] = trimmed_.trimmed(trimmed_total(c - g - t, c + g + 1), lo, hi) < limit64_[x[c]];
     }
     if (n > 0) window(cells[n - 1], erase);
+  }
+
+  // The exact total of the full window whose sides start at `left` and
+  // `right`, from the screen's prefix sums: uint16 (exact modulo 2^16, the
+  // total fits) or uint64 of fixed[].
+  std::uint64_t trimmed_total(std::size_t left, std::size_t right) const {
+    const std::size_t t = static_cast<std::size_t>(c_.train);
+    if (trimmed16_) {
+      const std::uint16_t* p = p16_.data();
+      return static_cast<std::uint16_t>((p[left + t] - p[left]) + (p[right + t] - p[right]));
+    }
+    const std::uint64_t* p = p64_.data();
+    return (p[left + t] - p[left]) + (p[right + t] - p[right]);
   }
 
   // TM cell by cell with the trims of each (truncated) window: the
@@ -762,6 +785,8 @@ class SimdKernel final : public Kernel {
   std::vector<std::uint16_t> p16_;
   std::array<std::uint32_t, 256> histogram_{};  ///< kstrongest_u8's, entries >= lowest in use
   std::array<std::uint64_t, 256> dropped_fixed_{};  ///< TM: (trim_lo + trim_hi) * fixed[v], full windows
+  std::array<std::uint32_t, 256> limit32_{};        ///< TM: limit64_ where trimmed16_
+  bool trimmed16_ = false;  ///< TM takes the uint16 screen (raw domain, windows <= 254 cells)
   std::vector<std::uint32_t> undecided_;
   std::vector<std::uint64_t> p64_;
   std::vector<std::uint8_t> row_mask_, window_u8_;
