@@ -3,6 +3,7 @@
 #include <immintrin.h>
 
 #include <cstring>
+#include <type_traits>
 
 #include "bfar/cpu/row_ops.hpp"
 
@@ -822,6 +823,42 @@ std::size_t trimmed_screen_u16(const std::uint8_t* x, const std::uint16_t* p, co
   return i;
 }
 
+// TM's trims of 32 consecutive cells (row_ops.hpp): each lane's N most
+// extreme window cells kept sorted by compare-exchange (N a power of two >=
+// count, so the list lives in registers); padding (0 for the largest, 255
+// for the smallest) only ties with cells of that value, so the values taken
+// are the window's own.
+template <int N, bool Largest>
+void extreme_lists(const std::uint8_t* left, const std::uint8_t* right, std::size_t t, unsigned count,
+                   std::uint8_t* out) {
+  __m256i list[N];
+  for (int k = 0; k < N; ++k) list[k] = Largest ? _mm256_setzero_si256() : _mm256_set1_epi8(-1);
+  const auto add = [&](__m256i v) {
+    for (int k = 0; k < N; ++k) {
+      const __m256i kept = Largest ? _mm256_max_epu8(list[k], v) : _mm256_min_epu8(list[k], v);
+      v = Largest ? _mm256_min_epu8(list[k], v) : _mm256_max_epu8(list[k], v);
+      list[k] = kept;
+    }
+  };
+  for (std::size_t j = 0; j < t; ++j) add(load8(left + j));
+  for (std::size_t j = 0; j < t; ++j) add(load8(right + j));
+  for (unsigned k = 0; k < count; ++k)
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + 32 * k), list[k]);
+}
+
+void extreme_lists_u8(const std::uint8_t* left, const std::uint8_t* right, std::size_t t, unsigned count,
+                      bool largest, std::uint8_t* out) {
+  const auto run = [&](auto n) {
+    constexpr int N = decltype(n)::value;
+    if (largest) extreme_lists<N, true>(left, right, t, count, out);
+    else extreme_lists<N, false>(left, right, t, count, out);
+  };
+  if (count <= 1) run(std::integral_constant<int, 1>{});
+  else if (count <= 2) run(std::integral_constant<int, 2>{});
+  else if (count <= 4) run(std::integral_constant<int, 4>{});
+  else run(std::integral_constant<int, 8>{});
+}
+
 // Window extremes by doubling (row_ops.hpp): after the pass of span s, high[j]
 // is the max of x[j .. j + 2s); with P the largest power of two <= t, the
 // t-cell max is that of two overlapping P-cell windows, high[j] and
@@ -944,7 +981,8 @@ const RowOps& avx2_row_ops() {
   static const RowOps ops{prefix_u16,   limit_test_u16,  prefix_u64,     limit_test_u64,
                           rank_test_u8, rank_edge_u8,    direct_test_f64, line_screen_u16,
                           /*screen_prefix_u16=*/nullptr,   trimmed_screen_u64,
-                          trimmed_screen_u16,              window_extremes_u8,              histogram_at_least_u8,
+                          trimmed_screen_u16,              extreme_lists_u8,
+                          window_extremes_u8,              histogram_at_least_u8,
                           mark_strongest_u8,               prefix_f64,
                           prefix_test_f64,
                           /*screen_raw=*/true};

@@ -161,6 +161,13 @@ struct RowOps {
                                     std::uint8_t* mask, std::uint32_t* undecided,
                                     std::size_t* undecided_count);
 
+  /// TM's trims of the 32 consecutive cells whose windows' sides start at
+  /// `left` and `right` (t cells each): for count <= kTrimLists, row k of
+  /// `out` (32 bytes a row, `count` rows) holds each lane's (k+1)-th largest
+  /// (largest) or smallest window cell, ties counted apart.
+  void (*extreme_lists_u8)(const std::uint8_t* left, const std::uint8_t* right, std::size_t t,
+                           unsigned count, bool largest, std::uint8_t* out);
+
   /// The extremes of every t-cell window (t >= 1): high[j] = max and low[j] =
   /// min of x[j .. j + t) for every j with j + t <= n (entries beyond are
   /// unspecified; both have room for n).
@@ -201,6 +208,9 @@ struct RowOps {
   /// ca-train20 and ca-train10, bench/README.md).
   bool screen_raw = false;
 };
+
+/// The most trimmed cells a side extreme_lists_u8 finds.
+inline constexpr unsigned kTrimLists = 8;
 
 /// Which line screen (amplitude and power domains) AVX-512's row ops carry.
 /// Both are exact (the same masks); they differ in speed by CPU.

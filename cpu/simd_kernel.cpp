@@ -436,7 +436,10 @@ class SimdKernel final : public Kernel {
                                   c_.guard, dropped_fixed_.data(), limit64_.data(), mask,
                                   undecided_.data(), &open);
     }
-    trimmed_undecided_u8(x, undecided_.data(), open, lo, hi, mask);
+    if (lo <= kTrimLists && hi <= kTrimLists && f1 - f0 >= 32)
+      trimmed_listed_u8(x, f1, undecided_.data(), open, lo, hi, mask);
+    else
+      trimmed_undecided_u8(x, undecided_.data(), open, lo, hi, mask);
     for (; i < f1; ++i) {  // a region narrower than the ISA's vector
       const std::size_t left = i - g - t, right = i + g + 1;
       const std::uint64_t total = trimmed_total(left, right);
@@ -452,6 +455,29 @@ class SimdKernel final : public Kernel {
       }
     }
     return f1;
+  }
+
+  // The screen's undecided TM cells (ascending, full windows in [., f1),
+  // f1 - 32 at least the first full window) where the trims are at most
+  // kTrimLists a side: S as the total less the trims, which the ISA's
+  // extreme_lists_u8 finds for the 32 cells from each undecided cell not yet
+  // covered (moved back to end at f1), all lanes at once.
+  void trimmed_listed_u8(const std::uint8_t* x, std::size_t f1, const std::uint32_t* cells, std::size_t n,
+                         std::uint32_t lo, std::uint32_t hi, std::uint8_t* mask) {
+    const std::size_t t = static_cast<std::size_t>(c_.train), g = static_cast<std::size_t>(c_.guard);
+    const std::uint64_t* fixed = table_.fixed.data();
+    for (std::size_t k = 0; k < n;) {
+      const std::size_t c0 = std::min<std::size_t>(cells[k], f1 - 32);
+      if (lo > 0) ops_.extreme_lists_u8(x + c0 - g - t, x + c0 + g + 1, t, lo, false, trim_lists_.data());
+      if (hi > 0)
+        ops_.extreme_lists_u8(x + c0 - g - t, x + c0 + g + 1, t, hi, true, trim_lists_.data() + 32 * lo);
+      for (; k < n && cells[k] < c0 + 32; ++k) {
+        const std::size_t c = cells[k], lane = c - c0;
+        std::uint64_t s = trimmed_total(c - g - t, c + g + 1);
+        for (std::size_t j = 0; j < lo + hi; ++j) s -= fixed[trim_lists_[32 * j + lane]];
+        mask[c] = s < limit64_[x[c]];
+      }
+    }
   }
 
   // The screen's undecided TM cells (ascending, full windows): S from the
@@ -786,6 +812,7 @@ class SimdKernel final : public Kernel {
   std::array<std::uint32_t, 256> histogram_{};  ///< kstrongest_u8's, entries >= lowest in use
   std::array<std::uint64_t, 256> dropped_fixed_{};  ///< TM: (trim_lo + trim_hi) * fixed[v], full windows
   std::array<std::uint32_t, 256> limit32_{};        ///< TM: limit64_ where trimmed16_
+  std::array<std::uint8_t, 2 * kTrimLists * 32> trim_lists_{};  ///< trimmed_listed_u8's lists
   bool trimmed16_ = false;  ///< TM takes the uint16 screen (raw domain, windows <= 254 cells)
   std::vector<std::uint32_t> undecided_;
   std::vector<std::uint64_t> p64_;
