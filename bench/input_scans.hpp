@@ -21,10 +21,11 @@ inline constexpr std::uint64_t kInputSeed = 20240607;
 
 /// Scans 0..count-1 of the simulated urban sequence of `seed` (bfar::sim,
 /// default radar: 400 x 3768): the simulator's radar model, calibrated on the
-/// real Oxford clip (count statistics within 15 %, detections per scan of every
-/// benchmark case's detector within 1.5x; README, *The simulator*), so the
-/// detection density and the share of cells near a threshold, which set the
-/// exact kernels' cost, are those of real scans. Deterministic: the same seed
+/// real Oxford clip (README, *The simulator*; for these scans
+/// tests/bench/input_scans_test.cpp: count statistics within 15 %, every
+/// uint8 case's detections per scan within 3.2x, measured 0.33-1.66x), so the
+/// exact kernels, whose cost is the cells near a threshold, take about the real
+/// scans' time (bench/README.md). Deterministic: the same seed
 /// gives the same scans (the simulator is platform-independent up to the C
 /// library's math functions). Rendered on the calling thread, about 30 ms a scan.
 std::vector<ScanU8> simulated_scans(std::size_t count, std::uint64_t seed = kInputSeed);

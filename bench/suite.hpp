@@ -34,7 +34,7 @@ struct BenchOptions {
   std::size_t pool_bytes = 0;  ///< per input type; 0: default_pool_bytes()
   /// A folder of recorded uint8 scans of kAzimuths x kBins (any format
   /// io::read_any_scan reads, e.g. an Oxford `radar/` folder) to build the
-  /// pools from instead of the simulated Navtech-like scans: the speed of a
+  /// pools from instead of the simulated ones (input_scans.hpp): the speed of a
   /// path can depend on the data (how many cells a screen leaves undecided,
   /// how they cluster). Empty: simulated.
   std::string input_dir;

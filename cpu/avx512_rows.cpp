@@ -620,7 +620,7 @@ const RowOps& avx512_row_ops(Avx512Screen screen) {
                              rank_test_u8, rank_edge_u8,   direct_test_f64, avx2_row_ops().line_screen_u16,
                              /*screen_prefix_u16=*/avx2_row_ops().prefix_u16, trimmed_screen_u64,
                              avx2_row_ops().trimmed_screen_u16, avx2_row_ops().extreme_lists_u8,
-                           avx2_row_ops().window_extremes_u8,
+                             avx2_row_ops().window_extremes_u8,
                              avx2_row_ops().histogram_at_least_u8,
                              avx2_row_ops().mark_strongest_u8, prefix_f64, prefix_test_f64,
                              /*screen_raw=*/false};

@@ -151,8 +151,8 @@ struct RowOps {
 
   /// TM's screen where fixed[x] = x (the raw domain) and every sum, trims *
   /// 255 and limit fits 16 bits: trimmed_screen_u64's tests on the uint16
-  /// prefix sums p (prefix_u16), with dropped[v] = trims * v, `limit` (256
-  /// entries, each < 2^16) as 32-bit words; undecided cells appended with
+  /// prefix sums p (prefix_u16), with dropped[v] there = trims * v (`trims`
+  /// = lo + hi), `limit` (256 entries, each < 2^16) as 32-bit words; undecided cells appended with
   /// room for hi - lo + kListSlack (whole vectors are stored past the count).
   std::size_t (*trimmed_screen_u16)(const std::uint8_t* x, const std::uint16_t* p,
                                     const std::uint8_t* side_max, const std::uint8_t* side_min,

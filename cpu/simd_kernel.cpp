@@ -436,7 +436,7 @@ class SimdKernel final : public Kernel {
                                   c_.guard, dropped_fixed_.data(), limit64_.data(), mask,
                                   undecided_.data(), &open);
     }
-    if (lo <= kTrimLists && hi <= kTrimLists && f1 - f0 >= 32)
+    if (lo <= kTrimLists && hi <= kTrimLists && f1 - f0 >= 32 && ops_.extreme_lists_u8 != nullptr)
       trimmed_listed_u8(x, f1, undecided_.data(), open, lo, hi, mask);
     else
       trimmed_undecided_u8(x, undecided_.data(), open, lo, hi, mask);

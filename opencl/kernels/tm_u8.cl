@@ -25,7 +25,7 @@ inline void tm_next(global const uchar* x, uint b, uint e, int bound, int larges
 
 // Trims of up to TM_MAX_TRIM cells are kept in a sorted private list, and a
 // tile's trims of up to TM_NET_TRIM cells a side in vectors (tm_vector).
-#define TM_MAX_TRIM 16u
+#define TM_MAX_TRIM 32u
 #define TM_NET_TRIM 8u
 
 // Inserts v into the list of the `count` most extreme values seen (best[0]
@@ -72,11 +72,20 @@ inline ulong tm_extreme_sum(global const uchar* x, uint lb, uint le, uint rb, ui
   return sum;
 }
 
-// The window total's trimmed part for cell i: S of the header.
+// The window total's trimmed part for cell i: S of the header. A trim of
+// more than half the window is taken as the total less the other cells (so
+// no list holds more than train cells).
+inline ulong tm_side_sum(global const uchar* x, uint lb, uint le, uint rb, uint re, uint count,
+                         int largest, ulong total, global const ulong* fixed) {
+  const uint n = (le - lb) + (re - rb);
+  if (2u * count <= n) return tm_extreme_sum(x, lb, le, rb, re, count, largest, fixed);
+  return total - tm_extreme_sum(x, lb, le, rb, re, n - count, !largest, fixed);
+}
+
 inline ulong tm_trimmed(global const uchar* x, uint lb, uint le, uint rb, uint re, uint lo,
                         uint hi, ulong total, global const ulong* fixed) {
-  return total - tm_extreme_sum(x, lb, le, rb, re, lo, 0, fixed) -
-         tm_extreme_sum(x, lb, le, rb, re, hi, 1, fixed);
+  return total - tm_side_sum(x, lb, le, rb, re, lo, 0, total, fixed) -
+         tm_side_sum(x, lb, le, rb, re, hi, 1, total, fixed);
 }
 
 // One cell with any window (truncated ones too), exactly.

@@ -200,6 +200,42 @@ TEST_P(WindowExtremesRowOp, AreEveryWindowsMaxAndMin) {
     }
 }
 
+// TM's trims of 32 cells (row_ops.hpp, extreme_lists_u8): row k holds each
+// lane's (k+1)-th largest or smallest window cell, as sorting the lane's
+// window gives it: every count up to kTrimLists, windows of 1 to 127 cells a
+// side, rows with ties, zeros and 255s.
+class ExtremeListsRowOp : public LineScreenRowOp {};
+
+TEST_P(ExtremeListsRowOp, AreEachLanesSortedTrims) {
+  const RowOps& ops = GetParam().ops();
+  ASSERT_NE(ops.extreme_lists_u8, nullptr);
+  std::mt19937_64 rng(31);
+  std::uniform_int_distribution<int> pick(0, 3);
+  for (const std::size_t t : {1, 2, 7, 31, 127}) {
+    const std::size_t g = t % 3, n = 32 + 2 * (t + g) + 5;
+    std::vector<std::uint8_t> x = test_row(rng, n);
+    for (auto& v : x)
+      if (pick(rng) == 0) v = pick(rng) == 0 ? 255 : 0;
+    const std::uint8_t* left = x.data() + 2;  // cells c = 2 + t + g .. + 31
+    const std::uint8_t* right = left + t + g + 1 + g;
+    for (unsigned count = 1; count <= kTrimLists && count <= 2 * t; ++count)
+      for (const bool largest : {false, true}) {
+        std::vector<std::uint8_t> out(32 * count);
+        ops.extreme_lists_u8(left, right, t, count, largest, out.data());
+        for (std::size_t lane = 0; lane < 32; ++lane) {
+          std::vector<std::uint8_t> w(left + lane, left + lane + t);
+          w.insert(w.end(), right + lane, right + lane + t);
+          std::sort(w.begin(), w.end());
+          if (largest) std::reverse(w.begin(), w.end());
+          for (unsigned k = 0; k < count; ++k)
+            ASSERT_EQ(out[32 * k + lane], w[k]) << GetParam().name << " t " << t << " count " << count
+                                                 << (largest ? " largest" : " smallest") << " lane " << lane
+                                                 << " k " << k;
+        }
+      }
+  }
+}
+
 // The float rows' prefix sums and fast test (row_ops.hpp): every prefix sum
 // within the bound the kernel gives the test, and every cell the test
 // decides decided as the reference's sums in order decide it (one running
@@ -295,6 +331,7 @@ std::string isa_name(const testing::TestParamInfo<Isa>& param) { return param.pa
 
 // The float ops are the same in both AVX-512 tables.
 INSTANTIATE_TEST_SUITE_P(Isas, FloatPrefixRowOp, testing::Values(kAvx2, kAvx512Wide), isa_name);
+INSTANTIATE_TEST_SUITE_P(Isas, ExtremeListsRowOp, testing::Values(kAvx2, kAvx512Wide), isa_name);
 INSTANTIATE_TEST_SUITE_P(Isas, WindowExtremesRowOp, testing::Values(kAvx2, kAvx512Wide, kAvx512Avx2Screen),
                          isa_name);
 INSTANTIATE_TEST_SUITE_P(Isas, PrefixSumsRowOp, testing::Values(kAvx2, kAvx512Wide, kAvx512Avx2Screen),

@@ -155,6 +155,39 @@ TEST_P(BackendParity, FullSizeScansForEveryEstimator) {
     }
 }
 
+// TM on Oxford-size rows with trims of every kind the vector paths tell
+// apart: none on one side, the benchmark's 2 + 6, 8 a side (the largest the
+// CPU's compare-exchange lists take), 9, 17 and 20 (the histogram; on OpenCL
+// a sorted private list, or the complement where a truncated window at a
+// range end is trimmed by more than half), in the raw domain (the uint16 screen)
+// and the power domain (64-bit sums); and 127-cell sides of 255s, whose totals
+// and limits reach the uint16 screen's range (254 * 255).
+TEST_P(BackendParity, TrimmedMeansWithEveryKindOfTrim) {
+  const ScanU8 navtech = test::navtech_like(12, 3768, 21);
+  ScanU8 bright = test::navtech_like(4, 700, 22);
+  for (std::size_t i = 0; i < bright.data.size(); ++i)
+    if (i % 701 < 400) bright.data[i] = 255;
+  const std::array<std::array<int, 2>, 7> trims{{{0, 1}, {1, 0}, {2, 6}, {8, 8}, {9, 0}, {0, 17}, {3, 20}}};
+  for (auto domain : {Domain::raw, Domain::power})
+    for (const auto& [lo, hi] : trims) {
+      DetectorConfig c;
+      c.estimator = EstimatorKind::tm;
+      c.domain = domain;
+      c.train = 20;
+      c.trim_lo = lo;
+      c.trim_hi = hi;
+      c.scale = domain == Domain::raw ? 1.0 : 3.0;
+      c.offset = domain == Domain::raw ? 20.0 : 2.0;
+      const auto [expected, actual] = masks_of(c, GetParam(), navtech);
+      ASSERT_GT(expected.count(), 0u) << describe(c);
+      ASSERT_EQ(actual.mask, expected.mask) << describe(c);
+      c.train = 127;
+      c.offset = 0.0;
+      const auto [bright_expected, bright_actual] = masks_of(c, GetParam(), bright);
+      ASSERT_EQ(bright_actual.mask, bright_expected.mask) << describe(c) << " on 255s";
+    }
+}
+
 // k-strongest on Oxford-size rows, where the ties of the k-th value are
 // found from the far end (the ISAs' mark_strongest_u8): Navtech-like rows,
 // rows of four values (ties by the thousand, the k-th value's anywhere in
