@@ -125,7 +125,9 @@ void print_table(const bench::Report& report, std::ostream& out) {
       << m.threads_available << " usable), caches" << caches << "\n"
       << "  " << m.compiler << "; " << m.build << "; " << m.date_utc << "\n"
       << "  scans " << s.azimuths << " x " << s.bins << ", "
-      << (s.input_source == "simulated" ? std::string("simulated") : "recorded in " + s.input_source)
+      << (s.input_source == "simulated"
+              ? "simulated (urban sequence, seed " + std::to_string(bench::kInputSeed) + ")"
+              : "recorded in " + s.input_source)
       << ", " << s.base_scans << " distinct (mean " << std::fixed
       << std::setprecision(1) << s.input.mean << ", " << 100.0 * s.input.zero_fraction
       << " % zeros, p99 " << s.input.p99 << std::defaultfloat << "), rotated pools of "
