@@ -193,6 +193,10 @@ class SimdKernel final : public Kernel {
         // Raw domain (fixed[x] = x) with windows of at most 254 cells: every
         // total, trims * 255 and limit (<= kept * 255 + 1) fits 16 bits.
         trimmed16_ = c_.domain == Domain::raw && small_window && ops_.trimmed_screen_u16 != nullptr;
+        edge_lists_ = true;  // every window size's trims fit the lists
+        for (const Estimator& e : estimators_)
+          edge_lists_ = edge_lists_ && e.trim_lo <= static_cast<int>(kTrimLists) &&
+                        e.trim_hi <= static_cast<int>(kTrimLists);
         for (std::size_t v = 0; v < 256; ++v) limit32_[v] = static_cast<std::uint32_t>(limit64_[v]);
         break;
       }
@@ -525,22 +529,76 @@ class SimdKernel final : public Kernel {
     return (p[left + t] - p[left]) + (p[right + t] - p[right]);
   }
 
-  // TM cell by cell with the trims of each (truncated) window: the
-  // histogram's trimmed sum, the reference's integer, without the sort.
+  // TM cell by cell with the trims of each (truncated) window: S, the
+  // reference's integer, without the sort; the threshold the reference's
+  // expression. Where every window size's trims are at most kTrimLists a side,
+  // 32 cells at a time: the bins the windows reach are copied with those
+  // beyond the row as padding (255 for the smallest cells, 0 for the largest:
+  // a pad only ties with cells of its value, so each lane's lists from
+  // extreme_lists_u8 hold its own window's values) and S is the total (local
+  // prefix sums of fixed[]) less the lane's trims. Otherwise the histogram.
   void trimmed_edge_cells_u8(const std::uint8_t* x, std::size_t bins, std::size_t begin,
                              std::size_t end, std::uint8_t* mask) {
+    if (begin >= end) return;
     const int min_cells = c_.resolved_min_train_cells();
-    for (std::size_t i = begin; i < end; ++i) {
-      const WindowRanges w = window_ranges(i, bins, c_.train, c_.guard);
-      const int n = w.cells().total();
-      mask[i] = 0;
-      if (n < min_cells) continue;
-      const Estimator& est = estimators_[static_cast<std::size_t>(n)];
-      const auto lo = static_cast<std::uint32_t>(est.trim_lo), hi = static_cast<std::uint32_t>(est.trim_hi);
-      const std::uint64_t sum = trimmed_({x + w.left_begin, w.left_end - w.left_begin},
-                                         {x + w.right_begin, w.right_end - w.right_begin}, lo, hi);
-      const double z = static_cast<double>(sum) * factors_[static_cast<std::size_t>(n) - lo - hi];
-      mask[i] = table_.value[x[i]] > reference::threshold_of(c_, z);
+    const std::size_t t = static_cast<std::size_t>(c_.train), g = static_cast<std::size_t>(c_.guard);
+    const std::size_t reach = t + g;
+    const std::uint64_t* fixed = table_.fixed.data();
+    const bool lists = edge_lists_ && ops_.extreme_lists_u8 != nullptr;
+    // Buffer index k is the bin begin - reach + k (lists only).
+    const auto at = [&](std::size_t bin) { return bin + reach - begin; };
+    if (lists) {
+      const std::size_t span = (end - begin) + 2 * reach + 33;
+      edge_low_.resize(span);
+      edge_high_.resize(span);
+      edge_p_.resize(span + 1);
+      edge_p_[0] = 0;
+      for (std::size_t k = 0; k < span; ++k) {
+        const bool inside = k + begin >= reach && k + begin - reach < bins;
+        const std::uint8_t v = inside ? x[k + begin - reach] : 0;
+        edge_low_[k] = inside ? v : 255;
+        edge_high_[k] = v;
+        edge_p_[k + 1] = edge_p_[k] + (inside ? fixed[v] : 0);
+      }
+    }
+    for (std::size_t c0 = begin; c0 < end; c0 += 32) {
+      const std::size_t c1 = std::min(end, c0 + 32);
+      std::uint32_t lo_max = 0, hi_max = 0;
+      for (std::size_t i = c0; lists && i < c1; ++i) {
+        const int n = window_ranges(i, bins, c_.train, c_.guard).cells().total();
+        if (n < min_cells) continue;
+        const Estimator& est = estimators_[static_cast<std::size_t>(n)];
+        lo_max = std::max(lo_max, static_cast<std::uint32_t>(est.trim_lo));
+        hi_max = std::max(hi_max, static_cast<std::uint32_t>(est.trim_hi));
+      }
+      const std::size_t left = c0 - begin, right = left + reach + g + 1;  // c0 - g - t, c0 + g + 1
+      if (lists && lo_max > 0)
+        ops_.extreme_lists_u8(edge_low_.data() + left, edge_low_.data() + right, t, lo_max, false,
+                              trim_lists_.data());
+      if (lists && hi_max > 0)
+        ops_.extreme_lists_u8(edge_high_.data() + left, edge_high_.data() + right, t, hi_max, true,
+                              trim_lists_.data() + 32 * lo_max);
+      for (std::size_t i = c0; i < c1; ++i) {
+        const WindowRanges w = window_ranges(i, bins, c_.train, c_.guard);
+        const int n = w.cells().total();
+        mask[i] = 0;
+        if (n < min_cells) continue;
+        const Estimator& est = estimators_[static_cast<std::size_t>(n)];
+        const auto lo = static_cast<std::uint32_t>(est.trim_lo), hi = static_cast<std::uint32_t>(est.trim_hi);
+        std::uint64_t sum;
+        if (lists) {
+          const std::uint64_t* p = edge_p_.data();
+          sum = (p[at(w.left_end)] - p[at(w.left_begin)]) + (p[at(w.right_end)] - p[at(w.right_begin)]);
+          const std::size_t lane = i - c0;
+          for (std::uint32_t j = 0; j < lo; ++j) sum -= fixed[trim_lists_[32 * j + lane]];
+          for (std::uint32_t j = 0; j < hi; ++j) sum -= fixed[trim_lists_[32 * (lo_max + j) + lane]];
+        } else {
+          sum = trimmed_({x + w.left_begin, w.left_end - w.left_begin},
+                         {x + w.right_begin, w.right_end - w.right_begin}, lo, hi);
+        }
+        const double z = static_cast<double>(sum) * factors_[static_cast<std::size_t>(n) - lo - hi];
+        mask[i] = table_.value[x[i]] > reference::threshold_of(c_, z);
+      }
     }
   }
 
@@ -814,6 +872,9 @@ class SimdKernel final : public Kernel {
   std::array<std::uint32_t, 256> limit32_{};        ///< TM: limit64_ where trimmed16_
   std::array<std::uint8_t, 2 * kTrimLists * 32> trim_lists_{};  ///< trimmed_listed_u8's lists
   bool trimmed16_ = false;  ///< TM takes the uint16 screen (raw domain, windows <= 254 cells)
+  bool edge_lists_ = false;  ///< TM's range ends take the trims' lists (every size's trims <= kTrimLists)
+  std::vector<std::uint8_t> edge_low_, edge_high_;  ///< trimmed_edge_cells_u8's padded bins
+  std::vector<std::uint64_t> edge_p_;                ///< ... and their prefix sums of fixed[]
   std::vector<std::uint32_t> undecided_;
   std::vector<std::uint64_t> p64_;
   std::vector<std::uint8_t> row_mask_, window_u8_;
