@@ -56,7 +56,9 @@ struct LineScreen {
   std::int16_t int_detect_above = 0;
 };
 
-/// The room an undecided-cell list needs past its cells (line_screen_u16).
+/// The room an undecided-cell list needs past its cells (the screens that
+/// store whole vectors of indices: line_screen_u16, trimmed_screen_u16,
+/// prefix_test_f64).
 inline constexpr std::size_t kListSlack = 32;
 
 /// Each test processes [lo, hi) in whole vectors of its width W, the last one

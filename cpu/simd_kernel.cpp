@@ -6,8 +6,9 @@
 //   * lookup tables (limit[x], q[x]) from core/estimator_tables.hpp, built
 //     by evaluating the reference threshold expression, which is monotone in
 //     the window statistic;
-//   * cells whose window is truncated (the range ends) and the vector tails;
-//   * TM, and everything when the threshold or noise maps are requested.
+//   * cells whose window is truncated (the range ends; TM's with the row
+//     ops' trim lists where they fit) and the vector tails;
+//   * everything when the threshold or noise maps are requested.
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -193,11 +194,15 @@ class SimdKernel final : public Kernel {
         // Raw domain (fixed[x] = x) with windows of at most 254 cells: every
         // total, trims * 255 and limit (<= kept * 255 + 1) fits 16 bits.
         trimmed16_ = c_.domain == Domain::raw && small_window && ops_.trimmed_screen_u16 != nullptr;
-        edge_lists_ = true;  // every window size's trims fit the lists
-        for (const Estimator& e : estimators_)
-          edge_lists_ = edge_lists_ && e.trim_lo <= static_cast<int>(kTrimLists) &&
-                        e.trim_hi <= static_cast<int>(kTrimLists);
-        for (std::size_t v = 0; v < 256; ++v) limit32_[v] = static_cast<std::uint32_t>(limit64_[v]);
+        if (trimmed16_)
+          for (std::size_t v = 0; v < 256; ++v) limit32_[v] = static_cast<std::uint32_t>(limit64_[v]);
+        // The trims' lists: for the full windows, and for the range ends where
+        // every window size's trims fit them.
+        const auto fits = [](const Estimator& e) {
+          return e.trim_lo <= static_cast<int>(kTrimLists) && e.trim_hi <= static_cast<int>(kTrimLists);
+        };
+        full_lists_ = ops_.extreme_lists_u8 != nullptr && fits(full);
+        edge_lists_ = ops_.extreme_lists_u8 != nullptr && std::all_of(estimators_.begin(), estimators_.end(), fits);
         break;
       }
       case U8Path::reference: break;
@@ -236,6 +241,14 @@ class SimdKernel final : public Kernel {
                               ? ops_.screen_prefix_u16
                               : ops_.prefix_u16;
       prefix(x, bins, p16_.data());
+    } else if (u8_path_ == U8Path::trimmed) {  // TM's totals, the range ends' too (window_total)
+      if (trimmed16_) {
+        p16_.resize(bins + 1);
+        ops_.prefix_u16(x, bins, p16_.data());
+      } else {
+        p64_.resize(bins + 1);
+        ops_.prefix_u64(x, bins, table_.fixed.data(), p64_.data());
+      }
     }
     edge_cells_u8(x, bins, g0, f0, mask);
     std::size_t done = f0;
@@ -407,7 +420,8 @@ class SimdKernel final : public Kernel {
   // (lo + hi) times the window's largest value and total minus (lo + hi)
   // times its smallest. T is nondecreasing in S: a cell at or below T of the
   // lower bound is surely not a detection, one above T of the upper bound
-  // surely is. Totals come from exact prefix sums and the extremes from
+  // surely is. Totals come from exact prefix sums (p16_ or p64_, built by
+  // fast_row_u8) and the extremes from
   // sliding windows, so that screen reads no histogram; only the cells in
   // between (a few %, near their threshold) get S itself (trimmed_sums.hpp).
   // The tests compare S with limit64_[x] (estimator_tables.hpp: the count of
@@ -428,25 +442,21 @@ class SimdKernel final : public Kernel {
     undecided_.resize(bins + kListSlack);
     std::size_t open = 0, i;
     if (trimmed16_) {
-      p16_.resize(bins + 1);
-      ops_.prefix_u16(x, bins, p16_.data());
       i = ops_.trimmed_screen_u16(x, p16_.data(), side_max_.data(), side_min_.data(), f0, f1, c_.train,
                                   c_.guard, static_cast<std::uint16_t>(lo + hi), limit32_.data(), mask,
                                   undecided_.data(), &open);
     } else {
-      p64_.resize(bins + 1);
-      ops_.prefix_u64(x, bins, table_.fixed.data(), p64_.data());
       i = ops_.trimmed_screen_u64(x, p64_.data(), side_max_.data(), side_min_.data(), f0, f1, c_.train,
                                   c_.guard, dropped_fixed_.data(), limit64_.data(), mask,
                                   undecided_.data(), &open);
     }
-    if (lo <= kTrimLists && hi <= kTrimLists && f1 - f0 >= 32 && ops_.extreme_lists_u8 != nullptr)
+    if (full_lists_ && f1 - f0 >= 32)
       trimmed_listed_u8(x, f1, undecided_.data(), open, lo, hi, mask);
     else
       trimmed_undecided_u8(x, undecided_.data(), open, lo, hi, mask);
     for (; i < f1; ++i) {  // a region narrower than the ISA's vector
       const std::size_t left = i - g - t, right = i + g + 1;
-      const std::uint64_t total = trimmed_total(left, right);
+      const std::uint64_t total = window_total(left, left + t, right, right + t);
       const std::uint64_t most = dropped_fixed_[std::max(side_max_[left], side_max_[right])];
       const std::uint64_t least = dropped_fixed_[std::min(side_min_[left], side_min_[right])];
       const std::uint64_t limit = limit64_[x[i]];  // a detection iff S < limit
@@ -469,26 +479,43 @@ class SimdKernel final : public Kernel {
   void trimmed_listed_u8(const std::uint8_t* x, std::size_t f1, const std::uint32_t* cells, std::size_t n,
                          std::uint32_t lo, std::uint32_t hi, std::uint8_t* mask) {
     const std::size_t t = static_cast<std::size_t>(c_.train), g = static_cast<std::size_t>(c_.guard);
-    const std::uint64_t* fixed = table_.fixed.data();
     for (std::size_t k = 0; k < n;) {
       const std::size_t c0 = std::min<std::size_t>(cells[k], f1 - 32);
-      if (lo > 0) ops_.extreme_lists_u8(x + c0 - g - t, x + c0 + g + 1, t, lo, false, trim_lists_.data());
-      if (hi > 0)
-        ops_.extreme_lists_u8(x + c0 - g - t, x + c0 + g + 1, t, hi, true, trim_lists_.data() + 32 * lo);
+      fill_trim_lists(x + c0 - g - t, x + c0 - g - t, lo, hi);
       for (; k < n && cells[k] < c0 + 32; ++k) {
-        const std::size_t c = cells[k], lane = c - c0;
-        std::uint64_t s = trimmed_total(c - g - t, c + g + 1);
-        for (std::size_t j = 0; j < lo + hi; ++j) s -= fixed[trim_lists_[32 * j + lane]];
-        mask[c] = s < limit64_[x[c]];
+        const std::size_t c = cells[k];
+        const std::uint64_t total = window_total(c - g - t, c - g, c + g + 1, c + g + 1 + t);
+        mask[c] = less_trims(total, c - c0, lo, hi, lo) < limit64_[x[c]];
       }
     }
+  }
+
+  // trim_lists_ rows [0, lo): the lo smallest, rows [lo, lo + hi): the hi
+  // largest window cells of each of 32 consecutive cells, whose left sides
+  // start at `low` (for the smallest) and `high` (for the largest): the same
+  // bins, but the range ends read copies with different pads.
+  void fill_trim_lists(const std::uint8_t* low, const std::uint8_t* high, std::uint32_t lo, std::uint32_t hi) {
+    const std::size_t t = static_cast<std::size_t>(c_.train);
+    const std::size_t to_right = t + 2 * static_cast<std::size_t>(c_.guard) + 1;  // left side to right side
+    if (lo > 0) ops_.extreme_lists_u8(low, low + to_right, t, lo, false, trim_lists_.data());
+    if (hi > 0) ops_.extreme_lists_u8(high, high + to_right, t, hi, true, trim_lists_.data() + 32 * lo);
+  }
+
+  // S of lane `lane` of fill_trim_lists: `total` less its lo smallest cells
+  // (rows from 0) and its hi largest (rows from `high_row`), modulo 2^64.
+  std::uint64_t less_trims(std::uint64_t total, std::size_t lane, std::uint32_t lo, std::uint32_t hi,
+                           std::uint32_t high_row) const {
+    const std::uint64_t* fixed = table_.fixed.data();
+    for (std::uint32_t j = 0; j < lo; ++j) total -= fixed[trim_lists_[32 * j + lane]];
+    for (std::uint32_t j = 0; j < hi; ++j) total -= fixed[trim_lists_[32 * (high_row + j) + lane]];
+    return total;
   }
 
   // The screen's undecided TM cells (ascending, full windows): S from the
   // window's histogram, moved from the previous cell's a cell at a time
   // when that is closer than a side (undecided cells come in runs), built
-  // afresh otherwise; the histogram is left empty. Totals from the prefix
-  // sums of the screen (trimmed_total).
+  // afresh otherwise; the histogram is left empty. Totals from the row's
+  // prefix sums (window_total).
   void trimmed_undecided_u8(const std::uint8_t* x, const std::uint32_t* cells, std::size_t n,
                             std::uint32_t lo, std::uint32_t hi, std::uint8_t* mask) {
     const std::size_t t = static_cast<std::size_t>(c_.train), g = static_cast<std::size_t>(c_.guard);
@@ -511,91 +538,73 @@ class SimdKernel final : public Kernel {
         if (k > 0) window(cells[k - 1], erase);
         window(c, insert);
       }
-      mask[c] = trimmed_.trimmed(trimmed_total(c - g - t, c + g + 1), lo, hi) < limit64_[x[c]];
+      const std::uint64_t total = window_total(c - g - t, c - g, c + g + 1, c + g + 1 + t);
+      mask[c] = trimmed_.trimmed(total, lo, hi) < limit64_[x[c]];
     }
     if (n > 0) window(cells[n - 1], erase);
   }
 
-  // The exact total of the full window whose sides start at `left` and
-  // `right`, from the screen's prefix sums: uint16 (exact modulo 2^16, the
-  // total fits) or uint64 of fixed[].
-  std::uint64_t trimmed_total(std::size_t left, std::size_t right) const {
-    const std::size_t t = static_cast<std::size_t>(c_.train);
+  // TM: the exact total of fixed[] over the bins [lb, le) and [rb, re) of a
+  // window (full or truncated), from the row's prefix sums: uint16 where
+  // trimmed16_ (exact modulo 2^16: every window's total fits) or uint64.
+  std::uint64_t window_total(std::size_t lb, std::size_t le, std::size_t rb, std::size_t re) const {
     if (trimmed16_) {
       const std::uint16_t* p = p16_.data();
-      return static_cast<std::uint16_t>((p[left + t] - p[left]) + (p[right + t] - p[right]));
+      return static_cast<std::uint16_t>((p[le] - p[lb]) + (p[re] - p[rb]));
     }
     const std::uint64_t* p = p64_.data();
-    return (p[left + t] - p[left]) + (p[right + t] - p[right]);
+    return (p[le] - p[lb]) + (p[re] - p[rb]);
   }
 
   // TM cell by cell with the trims of each (truncated) window: S, the
   // reference's integer, without the sort; the threshold the reference's
-  // expression. Where every window size's trims are at most kTrimLists a side,
-  // 32 cells at a time: the bins the windows reach are copied with those
-  // beyond the row as padding (255 for the smallest cells, 0 for the largest:
-  // a pad only ties with cells of its value, so each lane's lists from
-  // extreme_lists_u8 hold its own window's values) and S is the total (local
-  // prefix sums of fixed[]) less the lane's trims. Otherwise the histogram.
+  // expression. Where every window size's trims are at most kTrimLists a side
+  // (edge_lists_), 32 cells at a time: the bins the windows reach are copied
+  // with those beyond the row as padding (255 for the smallest cells, 0 for
+  // the largest: a pad only ties with cells of its value, so each lane's lists
+  // hold its own window's values) and S is the window's total less the lane's
+  // trims. Otherwise the histogram.
   void trimmed_edge_cells_u8(const std::uint8_t* x, std::size_t bins, std::size_t begin,
                              std::size_t end, std::uint8_t* mask) {
     if (begin >= end) return;
     const int min_cells = c_.resolved_min_train_cells();
-    const std::size_t t = static_cast<std::size_t>(c_.train), g = static_cast<std::size_t>(c_.guard);
-    const std::size_t reach = t + g;
-    const std::uint64_t* fixed = table_.fixed.data();
-    const bool lists = edge_lists_ && ops_.extreme_lists_u8 != nullptr;
-    // Buffer index k is the bin begin - reach + k (lists only).
-    const auto at = [&](std::size_t bin) { return bin + reach - begin; };
-    if (lists) {
+    const std::size_t reach = static_cast<std::size_t>(c_.train + c_.guard);
+    if (edge_lists_) {  // buffer index k is the bin begin - reach + k
       const std::size_t span = (end - begin) + 2 * reach + 33;
       edge_low_.resize(span);
       edge_high_.resize(span);
-      edge_p_.resize(span + 1);
-      edge_p_[0] = 0;
       for (std::size_t k = 0; k < span; ++k) {
         const bool inside = k + begin >= reach && k + begin - reach < bins;
         const std::uint8_t v = inside ? x[k + begin - reach] : 0;
         edge_low_[k] = inside ? v : 255;
         edge_high_[k] = v;
-        edge_p_[k + 1] = edge_p_[k] + (inside ? fixed[v] : 0);
       }
     }
     for (std::size_t c0 = begin; c0 < end; c0 += 32) {
       const std::size_t c1 = std::min(end, c0 + 32);
+      std::array<WindowRanges, 32> windows;
       std::uint32_t lo_max = 0, hi_max = 0;
-      for (std::size_t i = c0; lists && i < c1; ++i) {
-        const int n = window_ranges(i, bins, c_.train, c_.guard).cells().total();
+      for (std::size_t i = c0; i < c1; ++i) {
+        const WindowRanges& w = windows[i - c0] = window_ranges(i, bins, c_.train, c_.guard);
+        const int n = w.cells().total();
         if (n < min_cells) continue;
         const Estimator& est = estimators_[static_cast<std::size_t>(n)];
         lo_max = std::max(lo_max, static_cast<std::uint32_t>(est.trim_lo));
         hi_max = std::max(hi_max, static_cast<std::uint32_t>(est.trim_hi));
       }
-      const std::size_t left = c0 - begin, right = left + reach + g + 1;  // c0 - g - t, c0 + g + 1
-      if (lists && lo_max > 0)
-        ops_.extreme_lists_u8(edge_low_.data() + left, edge_low_.data() + right, t, lo_max, false,
-                              trim_lists_.data());
-      if (lists && hi_max > 0)
-        ops_.extreme_lists_u8(edge_high_.data() + left, edge_high_.data() + right, t, hi_max, true,
-                              trim_lists_.data() + 32 * lo_max);
+      if (edge_lists_) fill_trim_lists(edge_low_.data() + (c0 - begin), edge_high_.data() + (c0 - begin), lo_max, hi_max);
       for (std::size_t i = c0; i < c1; ++i) {
-        const WindowRanges w = window_ranges(i, bins, c_.train, c_.guard);
+        const WindowRanges& w = windows[i - c0];
         const int n = w.cells().total();
         mask[i] = 0;
         if (n < min_cells) continue;
         const Estimator& est = estimators_[static_cast<std::size_t>(n)];
         const auto lo = static_cast<std::uint32_t>(est.trim_lo), hi = static_cast<std::uint32_t>(est.trim_hi);
-        std::uint64_t sum;
-        if (lists) {
-          const std::uint64_t* p = edge_p_.data();
-          sum = (p[at(w.left_end)] - p[at(w.left_begin)]) + (p[at(w.right_end)] - p[at(w.right_begin)]);
-          const std::size_t lane = i - c0;
-          for (std::uint32_t j = 0; j < lo; ++j) sum -= fixed[trim_lists_[32 * j + lane]];
-          for (std::uint32_t j = 0; j < hi; ++j) sum -= fixed[trim_lists_[32 * (lo_max + j) + lane]];
-        } else {
-          sum = trimmed_({x + w.left_begin, w.left_end - w.left_begin},
-                         {x + w.right_begin, w.right_end - w.right_begin}, lo, hi);
-        }
+        const std::uint64_t sum =
+            edge_lists_ ? less_trims(window_total(w.left_begin, w.left_end, w.right_begin, w.right_end), i - c0,
+                                     lo, hi, lo_max)
+                        : trimmed_({x + w.left_begin, w.left_end - w.left_begin},
+                                   {x + w.right_begin, w.right_end - w.right_begin}, lo, hi);
         const double z = static_cast<double>(sum) * factors_[static_cast<std::size_t>(n) - lo - hi];
         mask[i] = table_.value[x[i]] > reference::threshold_of(c_, z);
       }
@@ -870,11 +879,11 @@ class SimdKernel final : public Kernel {
   std::array<std::uint32_t, 256> histogram_{};  ///< kstrongest_u8's, entries >= lowest in use
   std::array<std::uint64_t, 256> dropped_fixed_{};  ///< TM: (trim_lo + trim_hi) * fixed[v], full windows
   std::array<std::uint32_t, 256> limit32_{};        ///< TM: limit64_ where trimmed16_
-  std::array<std::uint8_t, 2 * kTrimLists * 32> trim_lists_{};  ///< trimmed_listed_u8's lists
+  std::array<std::uint8_t, 2 * kTrimLists * 32> trim_lists_{};  ///< what fill_trim_lists finds
   bool trimmed16_ = false;  ///< TM takes the uint16 screen (raw domain, windows <= 254 cells)
-  bool edge_lists_ = false;  ///< TM's range ends take the trims' lists (every size's trims <= kTrimLists)
+  bool full_lists_ = false;  ///< TM's full windows take the trims' lists (trims <= kTrimLists a side)
+  bool edge_lists_ = false;  ///< TM's range ends take them (every size's trims <= kTrimLists)
   std::vector<std::uint8_t> edge_low_, edge_high_;  ///< trimmed_edge_cells_u8's padded bins
-  std::vector<std::uint64_t> edge_p_;                ///< ... and their prefix sums of fixed[]
   std::vector<std::uint32_t> undecided_;
   std::vector<std::uint64_t> p64_;
   std::vector<std::uint8_t> row_mask_, window_u8_;

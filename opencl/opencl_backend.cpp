@@ -283,8 +283,9 @@ class ClKernel final : public OpenClKernel {
       set_arg(k, 6, limit_.get());
       set_arg(k, 7, per_n_.get());
       set_window(k, 8);
-      // Raw domain (fixed[x] == x) with 2*train cells of 255 in 32 bits: uint lanes.
-      set_arg(k, 11, static_cast<cl_int>(c_.domain == Domain::raw && c_.train <= (1 << 23) ? 1 : 0));
+      // Raw domain (fixed[x] == x): uint lanes, which 2*train cells of 255 fit.
+      static_assert(2LL * kMaxTrainPerSide * 255 < (1LL << 32));
+      set_arg(k, 11, static_cast<cl_int>(c_.domain == Domain::raw ? 1 : 0));
       return k;
     }
     cl_kernel k = k_u8_;

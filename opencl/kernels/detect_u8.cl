@@ -47,8 +47,7 @@ inline bool window_hit(int est, ulong L, ulong R, uint ml, uint mr, global const
 }
 
 #define MODE_LIMIT 0
-#define MODE_OS 1
-#define MODE_TM 2
+// (U8Mode 1 and 2, OS and TM, are the tile kernels'.)
 #define MODE_LEVEL 3
 #define MODE_KSTRONGEST 4
 
@@ -244,7 +243,7 @@ kernel void detect_u8(global const uchar* in, global uchar* mask, global const u
     return;
   }
 
-  // MODE_TM and MODE_OS are the tile kernels' (tm_u8.cl, os_u8_tiles).
+  // OS and TM are the tile kernels' (os_u8_tiles, tm_u8.cl).
 }
 
 // OS, one cell: the rank-th smallest training cell is <= q[x] iff at least

@@ -109,7 +109,7 @@ inline uchar tm_cell(global const uchar* x, uint i, uint bins, uint train, uint 
 // vectors where fixed[x] == x (the raw domain: 2 * train cells of 255 fit,
 // checked by the host), else slid along the tile lane by lane (exact: modular
 // sums of a total that fits); the screen, then S for the lanes it leaves open.
-inline void tm_vector(global const uchar* p, global uchar* m, uint lo_cell, uint hi_cell, uint v0,
+inline void tm_vector(global const uchar* p, global uchar* m, uint c, uint lo_cell, uint hi_cell, uint v0,
                       uint train, uint guard, uint lo, uint hi, int identity,
                       global const ulong* fixed, global const ulong* limit) {
   global const uchar* left = p - guard - train;
@@ -203,7 +203,7 @@ inline void tm_vector(global const uchar* p, global uchar* m, uint lo_cell, uint
                             i + guard + 1u + train, lo, hi, total[l], fixed) < t[l];
     }
   }
-  for (uint i = lo_cell; i < hi_cell; ++i) m[i] = hit[i - v0];
+  store_tile16(vload16(0, hit), m, c, lo_cell, hi_cell, v0);
 }
 
 kernel void tm_u8_tiles(global const uchar* in, global uchar* mask, global const ulong* row_off,
@@ -219,7 +219,7 @@ kernel void tm_u8_tiles(global const uchar* in, global uchar* mask, global const
   if (!tile_cells(m, info, c, 16u, train + guard, true, &a, &b, &lo_cell, &hi_cell, &v0)) return;
   const uint bins = info.x, full = 2u * train;
   if (lo_cell < hi_cell)
-    tm_vector(x + v0, m, lo_cell, hi_cell, v0, train, guard, (uint)per_n[2u * full],
+    tm_vector(x + v0, m, c, lo_cell, hi_cell, v0, train, guard, (uint)per_n[2u * full],
               (uint)per_n[2u * full + 1u], identity, fixed, limit);
   for (uint i = a; i < lo_cell; ++i)
     m[i] = tm_cell(x, i, bins, train, guard, min_cells, fixed, limit, per_n);

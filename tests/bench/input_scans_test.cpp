@@ -24,19 +24,26 @@ namespace {
 
 namespace fs = std::filesystem;
 
+fs::path real_radar() { return test::real_clip(test::kOxfordClip) / "radar"; }
+
+// Read and rendered once for the suite, on first use (after the skip).
+const std::vector<ScanU8>& real_scans() {
+  static const std::vector<ScanU8> scans = [] {
+    std::vector<ScanU8> out;
+    for (const auto& e : fs::directory_iterator(real_radar())) out.push_back(io::read_oxford_png(e.path()));
+    return out;
+  }();
+  return scans;
+}
+const std::vector<ScanU8>& bench_scans() {
+  static const std::vector<ScanU8> scans = simulated_scans(8);
+  return scans;
+}
+
 class BenchInput : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { simulated_ = new std::vector<ScanU8>(simulated_scans(8)); }
-  static void TearDownTestSuite() { delete simulated_; }
-  void SetUp() override {
-    const fs::path dir = test::real_clip(test::kOxfordClip) / "radar";
-    BFAR_SKIP_WITHOUT_CLIP(dir);
-    for (const auto& e : fs::directory_iterator(dir)) real_.push_back(io::read_oxford_png(e.path()));
-  }
-  static std::vector<ScanU8>* simulated_;
-  std::vector<ScanU8> real_;
+  void SetUp() override { BFAR_SKIP_WITHOUT_CLIP(real_radar()); }
 };
-std::vector<ScanU8>* BenchInput::simulated_ = nullptr;
 
 double detections_per_scan(const Case& c, const std::vector<ScanU8>& scans) {
   Detector detector(c.config);
@@ -52,7 +59,7 @@ double detections_per_scan(const Case& c, const std::vector<ScanU8>& scans) {
 TEST_F(BenchInput, EveryUint8CaseDetectsAboutAsOftenAsOnTheRealClip) {
   for (const Case& c : all_cases()) {
     if (c.input != InputType::u8 || c.scans_per_iteration > 1) continue;  // the batch: ca-train20
-    const double real = detections_per_scan(c, real_), sim = detections_per_scan(c, *simulated_);
+    const double real = detections_per_scan(c, real_scans()), sim = detections_per_scan(c, bench_scans());
     std::printf("%-20s real %8.0f  simulated %8.0f  (x %.2f)\n", c.name.c_str(), real, sim,
                 sim / real);
     EXPECT_LE(std::abs(std::log(sim / real)), std::log(3.2)) << c.name << ": real " << real
@@ -71,7 +78,7 @@ TEST_F(BenchInput, CountStatisticsWithinFifteenPercent) {
     }
     return sum;
   };
-  const ScanStats real = stats(real_), sim = stats(*simulated_);
+  const ScanStats real = stats(real_scans()), sim = stats(bench_scans());
   std::printf("mean real %.2f simulated %.2f; zeros %.3f / %.3f; largest p99 %d / %d\n", real.mean,
               sim.mean, real.zero_fraction, sim.zero_fraction, real.p99, sim.p99);
   EXPECT_NEAR(sim.mean / real.mean, 1.0, 0.15);
