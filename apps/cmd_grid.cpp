@@ -64,6 +64,7 @@ struct GridCommand {
   double min_range = 0.0;
   std::optional<double> max_range;
   std::string preset = "cfear3";
+  PresetOverrideOptions overrides;
   std::string backend;
   std::string metric = "trans";
   int threads = 0;
@@ -113,7 +114,7 @@ eval::GridSpec spec_of(const GridCommand& cmd) {
 }
 
 odometry::OdometryConfig preset_for(const GridCommand& cmd, io::DatasetFormat format) {
-  odometry::OdometryConfig c = odometry_preset_for(cmd.preset, format);
+  odometry::OdometryConfig c = odometry_config_for(cmd.preset, cmd.overrides, format);
   c.features.backend = cmd.backend;
   return c;
 }
@@ -267,6 +268,7 @@ void add_grid_command(CLI::App& app) {
   sub->add_option("--max-range", cmd->max_range, "Farthest range tested, metres");
   sub->add_option("--preset", cmd->preset, "Odometry parameters: cfear1, cfear2 or cfear3")
       ->capture_default_str();
+  add_preset_override_options(*sub, cmd->overrides);
   sub->add_option("--backend", cmd->backend, "Detector backend (results do not depend on it)");
   sub->add_option("--metric", cmd->metric,
                   "What picks the best cell: trans (drift %), rot (deg/100 m) or ate (m)")

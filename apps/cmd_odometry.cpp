@@ -52,6 +52,7 @@ using eval::NamedDetector;
 struct OdometryCommand {
   std::vector<std::string> paths;
   std::string preset = "cfear3";
+  PresetOverrideOptions overrides;
   std::string backend;
   std::string format = "auto";
   std::optional<double> resolution;
@@ -150,6 +151,7 @@ nlohmann::json run_json(const Run& run) {
   return {{"sequence", run.sequence_name},
           {"detector", run.detector.name},
           {"detector_config", run.detector.description},
+          {"odometry_config", describe(run.config)},
           {"frames", r.frames},
           {"trans_err_pct", number_or_null(trans_of(run))},
           {"rot_err_deg_per_100m", number_or_null(rot_of(run))},
@@ -271,7 +273,7 @@ void run_datasets(const OdometryCommand& cmd, const CLI::App& sub) {
     Run run;
     run.sequence = &seq;
     run.sequence_name = seq.root().filename().string();
-    run.config = odometry_preset_for(cmd.preset, seq.format());
+    run.config = odometry_config_for(cmd.preset, cmd.overrides, seq.format());
     run.config.features.backend = cmd.backend;
     if (detector) run.config.features.detector = *detector;
     const DetectorConfig& d = run.config.features.detector;
@@ -328,10 +330,13 @@ void run_datasets(const OdometryCommand& cmd, const CLI::App& sub) {
                                        : "; the outputs in " + cmd.out + " hold those scans"));
 }
 
-// A finished protocol run as the table, the JSON and the outputs take it.
-Run run_of(eval::DetectorRun&& r) {
+// A finished protocol run as the table, the JSON and the outputs take it;
+// `odometry` is the protocol's config, which ran with the run's detector.
+Run run_of(eval::DetectorRun&& r, const odometry::OdometryConfig& odometry) {
   Run run;
   run.sequence_name = std::move(r.sequence);
+  run.config = odometry;
+  run.config.features.detector = r.detector.config;
   run.detector = std::move(r.detector);
   run.result = std::move(r.result);
   return run;
@@ -347,8 +352,12 @@ struct BenchmarkTable {
   std::string trained_on;
 };
 
-BenchmarkTable table_of(eval::BenchmarkResult&& result, std::size_t fixed,
+BenchmarkTable table_of(eval::BenchmarkResult&& result, const eval::BenchmarkConfig& config,
                         const std::string& trained_on) {
+  const std::size_t fixed = config.fixed.size();
+  const auto run_of = [&config](eval::DetectorRun&& r) {
+    return cli::run_of(std::move(r), config.odometry);
+  };
   BenchmarkTable t;
   t.learned = result.sweep[result.best].detector.name;
   t.best = result.learned.front().detector;
@@ -406,7 +415,7 @@ void run_benchmark(const OdometryCommand& cmd) {
   }
 
   eval::BenchmarkConfig config;
-  config.odometry = odometry_preset_for(cmd.preset, io::DatasetFormat::oxford);
+  config.odometry = odometry_config_for(cmd.preset, cmd.overrides, io::DatasetFormat::oxford);
   config.odometry.features.backend = cmd.backend;
   config.fixed = {eval::paper_bfar(), eval::kstrongest_of(config.odometry.features.detector),
                   eval::cfar_at(1e-2), eval::cfar_at(1e-4)};
@@ -419,7 +428,7 @@ void run_benchmark(const OdometryCommand& cmd) {
                     !cmd.json && !cmd.quiet);
   config.on_scan = [&] { progress.advance(); };
   const BenchmarkTable t =
-      table_of(eval::run_benchmark(named, config), config.fixed.size(), named.front().name);
+      table_of(eval::run_benchmark(named, config), config, named.front().name);
   progress.finish();
 
   std::vector<const Run*> table;
@@ -430,7 +439,11 @@ void run_benchmark(const OdometryCommand& cmd) {
     print_benchmark_json(t, table, summary);
     return;
   }
-  std::cout << "bfar odometry benchmark: preset " << cmd.preset << ", " << sequences.size()
+  const odometry::SurfaceSettings& surface = config.odometry.surface;
+  std::cout << "bfar odometry benchmark: preset " << cmd.preset << " (r " << surface.grid_resolution_m
+            << " m, f " << surface.resample_factor << ", s " << config.odometry.keyframes.window_size
+            << ", " << odometry::to_string(config.odometry.registration.cost) << "), "
+            << sequences.size()
             << " simulated sequences of >= " << cmd.length_m << " m (cached in "
             << cache.string() << ")\n";
   std::cout << "drift: KITTI segments 100..800 m, every " << cmd.step
@@ -464,6 +477,7 @@ void add_odometry_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--resolution", cmd->resolution,
                   "Metres per range bin [default: the dataset preset's; Oxford 0.0438, its SDK 0.0432]");
+  add_preset_override_options(*sub, cmd->overrides);
   add_detector_options(*sub, cmd->detector, DetectorDefaults::preset);
   sub->add_option("--out", cmd->out,
                   "Write trajectories, metrics.json and trajectory.png per run into this folder");

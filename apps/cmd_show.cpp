@@ -47,6 +47,7 @@ struct ShowCommand {
   std::string format = "auto";
   std::optional<long long> scan;  ///< sequence folders: the scan index (default 0)
   std::string preset = "cfear3";
+  PresetOverrideOptions overrides;
   std::string backend;
   DetectorOptions detector;
   bool surface = false;
@@ -82,7 +83,7 @@ PictureStyle style_of(const ShowCommand& o) {
 odometry::OdometryConfig config_for(const ShowCommand& o, io::DatasetFormat format,
                                     const std::optional<DetectorConfig>& detector) {
   return with_options(option_for_field, [&] {
-    odometry::OdometryConfig config = odometry_preset_for(o.preset, format);
+    odometry::OdometryConfig config = odometry_config_for(o.preset, o.overrides, format);
     config.features.backend = o.backend;
     if (detector) config.features.detector = *detector;
     odometry::validate(config);
@@ -239,6 +240,7 @@ void add_show_command(CLI::App& app) {
                   "or cfear3")
       ->capture_default_str();
   sub->add_option("--backend", o->backend, "Detector backend [default: BFAR_BACKEND or the best]");
+  add_preset_override_options(*sub, o->overrides);
   add_detector_options(*sub, o->detector, DetectorDefaults::preset);
   sub->add_flag("--surface", o->surface,
                 "Sequence folder: run the odometry over scans 0..N and draw scan N's oriented "

@@ -1,5 +1,7 @@
 #include "bfar/apps/odometry_preset.hpp"
 
+#include "bfar/core/error.hpp"
+
 namespace bfar::cli {
 
 odometry::OdometryConfig odometry_preset_for(const std::string& preset, io::DatasetFormat format) {
@@ -8,6 +10,47 @@ odometry::OdometryConfig odometry_preset_for(const std::string& preset, io::Data
                                                               : "oxford";
   odometry::OdometryConfig c = odometry::preset(preset, dataset);
   c.features.reverse_sweep = false;
+  return c;
+}
+
+void add_preset_override_options(CLI::App& cmd, PresetOverrideOptions& o) {
+  cmd.add_option("--grid-res", o.grid_res,
+                 "Surface points: neighbourhood radius r in m, also the association distance "
+                 "[default: the preset's; cfear1/2 3.5, cfear3 3]");
+  cmd.add_option("--resample", o.resample,
+                 "Surface points: sampling grid of side r / F, 1-16 [default: the preset's 1; 2-3 "
+                 "lower the per-pair error at 2-3x the time]");
+  cmd.add_option("--keyframes", o.keyframes,
+                 "Keyframes registered against, s [default: the preset's; cfear1 1, cfear2 3, "
+                 "cfear3 4]");
+  cmd.add_option("--cost", o.cost,
+                 "Registration residual: p2l | p2d | p2p [default: the preset's; cfear1/2 p2l, "
+                 "cfear3 p2p]");
+}
+
+void apply_preset_overrides(const PresetOverrideOptions& o, odometry::OdometryConfig& config) {
+  odometry::PresetOverrides overrides;
+  overrides.grid_resolution_m = o.grid_res;
+  overrides.resample_factor = o.resample;
+  overrides.window_size = o.keyframes;
+  if (o.cost) overrides.cost = odometry::parse_cost(*o.cost, "--cost");
+  try {
+    odometry::apply(overrides, config);
+  } catch (const ConfigError& e) {
+    // The config's field names, as the user typed them.
+    const std::string flag = e.field() == "grid_resolution_m" ? "--grid-res"
+                             : e.field() == "resample_factor" ? "--resample"
+                             : e.field() == "window_size"     ? "--keyframes"
+                                                              : e.field();
+    throw ConfigError(flag, e.value(), e.reason());
+  }
+}
+
+odometry::OdometryConfig odometry_config_for(const std::string& preset,
+                                             const PresetOverrideOptions& options,
+                                             io::DatasetFormat format) {
+  odometry::OdometryConfig c = odometry_preset_for(preset, format);
+  apply_preset_overrides(options, c);
   return c;
 }
 

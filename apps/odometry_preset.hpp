@@ -1,6 +1,10 @@
-// The odometry parameters the commands run a dataset sequence with.
+// The odometry parameters the commands run a dataset sequence with: a
+// published preset, and CFEAR's Table I parameters (r, f, s, cost) the user
+// may set on top of it (--grid-res, --resample, --keyframes, --cost).
 #pragma once
 
+#include <CLI/CLI.hpp>
+#include <optional>
 #include <string>
 
 #include "bfar/io/dataset_preset.hpp"
@@ -13,5 +17,26 @@ namespace bfar::cli {
 /// direction (io/dataset_preset.hpp), so the odometry must not mirror the
 /// angles again: reverse_sweep is off. Throws ConfigError for an unknown preset.
 odometry::OdometryConfig odometry_preset_for(const std::string& preset, io::DatasetFormat format);
+
+/// The values of --grid-res, --resample, --keyframes and --cost (unset: the preset's).
+struct PresetOverrideOptions {
+  std::optional<double> grid_res;
+  std::optional<double> resample;
+  std::optional<int> keyframes;
+  std::optional<std::string> cost;
+};
+
+/// Adds the four options to `cmd`, bound to `options`.
+void add_preset_override_options(CLI::App& cmd, PresetOverrideOptions& options);
+
+/// odometry::apply of the given options to `config`; a ConfigError names
+/// the command-line option (e.g. "--resample") and its value, and `config`
+/// is left as it was.
+void apply_preset_overrides(const PresetOverrideOptions& options, odometry::OdometryConfig& config);
+
+/// odometry_preset_for(preset, format) with the options applied.
+odometry::OdometryConfig odometry_config_for(const std::string& preset,
+                                             const PresetOverrideOptions& options,
+                                             io::DatasetFormat format);
 
 }  // namespace bfar::cli

@@ -16,10 +16,13 @@
 // correspondences of the final association.
 //
 // Cases (<preset>/<detector>): cfear3/kstrongest, cfear2/kstrongest,
-// cfear1/kstrongest (each preset's own k-strongest filter) and cfear3/
-// bfar-paper (a = 1, b = 20 on the paper's window, eval::GridSpec). The
-// figures to compare are ratios between cases of one run (same machine, same
-// scans): e.g. bfar-paper's scans/s over k-strongest's.
+// cfear1/kstrongest (each preset's own k-strongest filter), cfear3/
+// bfar-paper (a = 1, b = 20 on the paper's window, eval::GridSpec), and
+// cfear3-f2/kstrongest, cfear3-f3/kstrongest (cfear3 with the surface points
+// sampled on a grid of side r / 2 and r / 3: `--resample`, what its lower
+// per-pair error costs). The figures to compare are ratios between cases of
+// one run (same machine, same scans): e.g. bfar-paper's scans/s over
+// k-strongest's.
 #include <benchmark/benchmark.h>
 
 #include <cstddef>
@@ -128,6 +131,13 @@ int main(int argc, char** argv) {
     paper.features.detector.scale = 1.0;
     paper.features.detector.offset = 20.0;
     register_case("cfear3/bfar-paper", paper);
+    for (const double f : {2.0, 3.0}) {
+      bfar::odometry::OdometryConfig denser = bfar::odometry::preset("cfear3");
+      bfar::odometry::PresetOverrides overrides;
+      overrides.resample_factor = f;
+      bfar::odometry::apply(overrides, denser);
+      register_case("cfear3-f" + std::to_string(static_cast<int>(f)) + "/kstrongest", denser);
+    }
     benchmark::AddCustomContext("bfar_input", "simulated urban, seed 1, first " +
                                                   std::to_string(kFrames) +
                                                   " scans of 400 x 3768");

@@ -180,6 +180,21 @@ void validate(const OdometryConfig& c) {
   validate(c.keyframes);
 }
 
+void apply(const PresetOverrides& overrides, OdometryConfig& config) {
+  OdometryConfig c = config;
+  if (overrides.grid_resolution_m) {
+    c.surface.grid_resolution_m = *overrides.grid_resolution_m;
+    c.registration.association_distance_m = *overrides.grid_resolution_m;
+  }
+  if (overrides.resample_factor) c.surface.resample_factor = *overrides.resample_factor;
+  if (overrides.window_size) c.keyframes.window_size = *overrides.window_size;
+  if (overrides.cost) c.registration.cost = *overrides.cost;
+  validate(c.surface);
+  validate(c.registration);
+  validate(c.keyframes);
+  config = c;
+}
+
 DetectorConfig detector_config(const FeatureSettings& features) {
   DetectorConfig d = features.detector;
   d.min_range_m = std::max(d.min_range_m, features.min_range_m);

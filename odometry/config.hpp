@@ -48,6 +48,7 @@
 // the strings of error messages.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -174,6 +175,29 @@ struct OdometryConfig {
 /// table above), for `dataset` "oxford" (default), "mulran" or "boreas".
 /// Throws ConfigError("preset", name, ...) or ConfigError("dataset", ...).
 OdometryConfig preset(std::string_view name, std::string_view dataset = "oxford");
+
+/// CFEAR's Table I parameters set on top of a preset (the CLI's --grid-res,
+/// --resample, --keyframes, --cost; Python's keywords of the same names):
+/// each given value replaces the preset's. The published presets use f = 1;
+/// a denser sampling grid (f = 2 or 3) averages away part of the surface
+/// points' dependence on where the grid's cells fall, measured on simulated
+/// sequences as 20-40 % less per-pair error at 2-3x the odometry's time
+/// (README, *On real data*).
+struct PresetOverrides {
+  std::optional<double> grid_resolution_m;  ///< r; also the association distance, as in every preset
+  std::optional<double> resample_factor;    ///< f
+  std::optional<int> window_size;           ///< s, keyframes registered against
+  std::optional<CostKind> cost;
+
+  bool any() const noexcept {
+    return grid_resolution_m || resample_factor || window_size || cost;
+  }
+};
+
+/// `config` with the given overrides, validated: throws ConfigError naming
+/// the config field (grid_resolution_m, resample_factor, window_size) that
+/// is invalid, and leaves `config` unchanged then.
+void apply(const PresetOverrides& overrides, OdometryConfig& config);
 
 /// Throw ConfigError naming the first invalid field (the member's own name
 /// within its settings, e.g. "grid_resolution_m" or "loss_scale", or the

@@ -179,10 +179,10 @@ class Sequence:
 
 class Odometry:
     """
-    CFEAR-style radar odometry (odometry/odometry.hpp) from a published preset: cfear1 | cfear2 | cfear3 for dataset oxford | mulran | boreas. detector: a bfar.Detector replacing the preset's; backend: its backend name. Feed scans in order with process().
+    CFEAR-style radar odometry (odometry/odometry.hpp) from a published preset: cfear1 | cfear2 | cfear3 for dataset oxford | mulran | boreas. detector: a bfar.Detector replacing the preset's; backend: its backend name. grid_resolution_m, resample_factor, window_size, cost: CFEAR's r, f, s and residual (p2l | p2d | p2p) instead of the preset's (r is also the association distance). Feed scans in order with process().
     """
 
-    def __init__(self, preset: str = 'cfear3', *, dataset: str = 'oxford', detector: Detector | None = None, backend: str | None = None) -> None: ...
+    def __init__(self, preset: str = 'cfear3', *, dataset: str = 'oxford', detector: Detector | None = None, backend: str | None = None, grid_resolution_m: float | None = None, resample_factor: float | None = None, window_size: int | None = None, cost: str | None = None) -> None: ...
 
     def process(self, scan: numpy.typing.NDArray[Any] | Scan, stamp_us: int | None = None, *, resolution: float | None = None) -> object:
         """
@@ -200,9 +200,9 @@ class Odometry:
     def scans(self) -> int:
         """Scans processed."""
 
-def run_odometry(sequence: str | os.PathLike | Sequence, *, preset: str = 'cfear3', dataset: str | None = None, detector: Detector | None = None, backend: str | None = None, threads: int = 1, begin: int = 0, end: int | None = None, every: int = 1, lengths_m: _Sequence[float] | None = None, step: int | None = None, skip_bad: bool = False) -> object:
+def run_odometry(sequence: str | os.PathLike | Sequence, *, preset: str = 'cfear3', dataset: str | None = None, detector: Detector | None = None, backend: str | None = None, grid_resolution_m: float | None = None, resample_factor: float | None = None, window_size: int | None = None, cost: str | None = None, threads: int = 1, begin: int = 0, end: int | None = None, every: int = 1, lengths_m: _Sequence[float] | None = None, step: int | None = None, skip_bad: bool = False) -> object:
     """
-    Runs odometry over a whole sequence (a path or a bfar.Sequence; eval/sequence_run.hpp) with `threads` detection workers, and evaluates it against the ground truth. dataset: the preset's dataset (None: the sequence's format). begin / end / every: scans begin, begin + every, ... before end (every > 1: a lower frame rate, the ground truth composed across the skipped scans). lengths_m / step: KITTI drift segment lengths and start step. skip_bad: skip a scan that cannot be read or that the odometry rejects (its stamps out of order), listing it in `skipped`, instead of raising (IoError / InputError naming the file). Releases the GIL. Returns a record: poses (n, 3), stamps_us, ground_truth (m, 3), ground_truth_stamps_us, frames, degenerate, keyframes, mean_detections, mean_surface_points, hz, wall_s and metrics (None without ground truth): drift_trans_pct, drift_rot_deg_per_100m, drift_segments, ate_m, ate_unaligned_m, rpe_trans_rmse_m, rpe_rot_rmse_deg, rpe_trans_mean_pct, length_m; flagged (a record per scan with a fault: index, stamp_us, faults) and skipped (a record per scan that could not be read: index, path, reason).
+    Runs odometry over a whole sequence (a path or a bfar.Sequence; eval/sequence_run.hpp) with `threads` detection workers, and evaluates it against the ground truth. dataset: the preset's dataset (None: the sequence's format). grid_resolution_m, resample_factor, window_size, cost: as for Odometry. begin / end / every: scans begin, begin + every, ... before end (every > 1: a lower frame rate, the ground truth composed across the skipped scans). lengths_m / step: KITTI drift segment lengths and start step. skip_bad: skip a scan that cannot be read or that the odometry rejects (its stamps out of order), listing it in `skipped`, instead of raising (IoError / InputError naming the file). Releases the GIL. Returns a record: poses (n, 3), stamps_us, ground_truth (m, 3), ground_truth_stamps_us, frames, degenerate, keyframes, mean_detections, mean_surface_points, hz, wall_s and metrics (None without ground truth): drift_trans_pct, drift_rot_deg_per_100m, drift_segments, ate_m, ate_unaligned_m, rpe_trans_rmse_m, rpe_rot_rmse_deg, rpe_trans_mean_pct, length_m; flagged (a record per scan with a fault: index, stamp_us, faults) and skipped (a record per scan that could not be read: index, path, reason).
     """
 
 def simulate(scenario: str = 'urban', *, frames: int = 100, seed: int = 1, length_m: float | None = None, speed_mps: float | None = None, first_stamp_us: int | None = None, out: str | os.PathLike | None = None, threads: int = 0, force: bool = False) -> object:

@@ -93,6 +93,25 @@ def test_odometry_overrides_and_errors():
         bfar.Odometry(backend="nope").process(np.zeros((4, 64), np.uint8), 1, resolution=0.1)
 
 
+def test_cfear_parameters_on_top_of_the_preset(sim_folder):
+    seq = bfar.Sequence(sim_folder)
+    preset = bfar.run_odometry(seq, end=12)
+    denser = bfar.run_odometry(seq, end=12, resample_factor=2.0)
+    assert denser.mean_surface_points > 1.5 * preset.mean_surface_points
+    odo = bfar.Odometry("cfear3", resample_factor=2.0)
+    poses = np.array([odo.process(seq[i]).pose for i in range(12)])
+    assert np.allclose(poses, denser.poses, rtol=0, atol=1e-9)
+    other = bfar.run_odometry(seq, end=12, grid_resolution_m=2.5, window_size=2, cost="p2l")
+    assert not np.allclose(other.poses, preset.poses)
+    for keyword, value in [("resample_factor", 0.5), ("window_size", 0),
+                           ("grid_resolution_m", -3.0), ("cost", "p3p")]:
+        with pytest.raises(bfar.ConfigError) as info:
+            bfar.run_odometry(seq, end=12, **{keyword: value})
+        assert info.value.field == keyword
+        with pytest.raises(bfar.ConfigError):
+            bfar.Odometry(**{keyword: value})
+
+
 def test_run_over_a_simulated_sequence(sim_folder, tmp_path):
     run = bfar.run_odometry(sim_folder, preset="cfear3", threads=2, lengths_m=[5.0, 10.0], step=2)
     assert run.frames == 40 and run.poses.shape == (40, 3) and run.stamps_us.shape == (40,)

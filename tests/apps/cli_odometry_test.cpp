@@ -137,6 +137,29 @@ TEST_F(CliOdometry, DetectorOptionsReplaceThePresetsDetector) {
   EXPECT_TRUE(run["trans_err_pct"].is_null());  // 8 scans: shorter than any 100 m segment
 }
 
+// --grid-res, --resample, --keyframes and --cost replace the preset's r, f,
+// s and cost (and only those), as the JSON's odometry_config says.
+TEST_F(CliOdometry, PresetOverridesReachTheRun) {
+  const auto run = [&](const std::string& extra) {
+    const Result r = bfar("odometry " + sequence().string() + " --frames 8 --threads 1 --json" + extra);
+    EXPECT_EQ(r.status, 0) << r.err;
+    return r.status == 0 ? nlohmann::json::parse(r.out)["runs"][0] : nlohmann::json();
+  };
+  const auto preset = run(""), denser = run(" --resample 2"),
+             other = run(" --grid-res 2.5 --keyframes 2 --cost p2l");
+  const auto config = [](const nlohmann::json& j) { return j["odometry_config"].get<std::string>(); };
+  EXPECT_NE(config(preset).find("r=3 f=1 s=4 cost=p2p"), std::string::npos) << config(preset);
+  EXPECT_NE(config(denser).find("r=3 f=2 s=4 cost=p2p"), std::string::npos) << config(denser);
+  EXPECT_NE(config(other).find("r=2.5 f=1 s=2 cost=p2l"), std::string::npos) << config(other);
+  EXPECT_NE(config(other).find("association=2.5 m"), std::string::npos) << config(other);
+  EXPECT_NE(config(denser).find("kstrongest k=40 z_min=60"), std::string::npos);  // the preset's detector
+  // They ran: more surface points on the denser grid, a different estimate, still a good one.
+  const auto rpe = [](const nlohmann::json& j) { return j["rpe"]["trans_mean_pct"].get<double>(); };
+  EXPECT_NE(rpe(denser), rpe(preset));
+  EXPECT_NE(rpe(other), rpe(preset));
+  EXPECT_LT(rpe(denser), kRpeBoundPct);
+}
+
 // --resolution replaces the dataset preset's bin size (Oxford: 0.0438 m, its
 // SDK's 0.0432): at half the size every range is half as long, and so is the
 // estimated motion.
@@ -196,6 +219,15 @@ TEST_F(CliOdometry, BadInputIsOneClearLine) {
   EXPECT_NE(resolution.status, 0);
   EXPECT_NE(resolution.err.find("--resolution"), std::string::npos) << resolution.err;
   EXPECT_EQ(count_lines(resolution.err), 1u) << resolution.err;
+
+  for (const char* bad : {"--resample 0.5", "--keyframes 0", "--grid-res -3", "--cost p3p"}) {
+    const Result r = bfar("odometry " + sequence().string() + " " + bad + " --json");
+    EXPECT_NE(r.status, 0) << bad;
+    const std::string flag = std::string(bad).substr(0, std::string(bad).find(' '));
+    EXPECT_NE(r.err.find(flag), std::string::npos) << r.err;
+    EXPECT_EQ(count_lines(r.err), 1u) << r.err;
+    EXPECT_TRUE(r.out.empty()) << bad;
+  }
 
   const Result format = bfar("odometry " + sequence().string() + " --format sonar");
   EXPECT_NE(format.status, 0);

@@ -224,6 +224,11 @@ TEST_F(CliShow, SurfaceDrawsSurfacePointsOfASequence) {
   const Result text = bfar("show " + sequence().string() + " --scan 2 --surface --out " + png.string());
   ASSERT_EQ(text.status, 0) << text.err;
   EXPECT_NE(text.out.find("surface points"), std::string::npos) << text.out;
+  // --resample 2: the odometry's sampling grid of side r / 2, so more of them.
+  const Result denser = bfar("show " + sequence().string() + " --scan 2 --surface --resample 2 --out " +
+                             png.string() + " --json");
+  ASSERT_EQ(denser.status, 0) << denser.err;
+  EXPECT_GT(denser.json()["surface_points"].get<int>(), 2 * j["surface_points"].get<int>());
 }
 
 TEST_F(CliShow, ErrorsAreOneLineNamingTheOptionAndLeaveNoFile) {
@@ -244,6 +249,7 @@ TEST_F(CliShow, ErrorsAreOneLineNamingTheOptionAndLeaveNoFile) {
       {missing.string(), missing.string()},
       {file + " --train 0", "--train"},
       {file + " --preset cfear9", "--preset"},
+      {seq + " --surface --resample 20", "--resample"},
       {seq + " --format npy", "--format"},
       {file + " --format radar", "--format"},
   };

@@ -106,6 +106,10 @@ TEST_F(GridCli, PaperConventionAndAnotherConfiguration) {
   r = bfar("grid " + s1_ + cell + other + " --restart --out " + out());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["jobs_run"], 1);
+  // Another sampling grid of the surface points is another configuration too.
+  r = bfar("grid " + s1_ + cell + other + " --resample 2 --out " + out());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("another configuration"), std::string::npos) << r.err;
   // The exact convention: (1 + a/20)^-20 = 2^-20 at a = 20.
   r = bfar("grid " + s1_ + " --pfa-ub 9.5367431640625e-07 --b 20" + short_eval + " --out " +
            out("exact"));

@@ -140,6 +140,60 @@ TEST(OdometryConfig, ValidateNamesTheFieldAndValue) {
   EXPECT_NO_THROW(validate(c));
 }
 
+TEST(OdometryConfig, OverridesReplaceOnlyWhatIsGiven) {
+  OdometryConfig c = preset("cfear1");
+  const std::string before = describe(c);
+  apply(PresetOverrides{}, c);
+  EXPECT_EQ(describe(c), before);
+
+  PresetOverrides o;
+  o.resample_factor = 2.0;
+  apply(o, c);
+  EXPECT_EQ(c.surface.resample_factor, 2.0);
+  EXPECT_EQ(c.surface.grid_resolution_m, 3.5);  // cfear1's r, untouched
+  EXPECT_EQ(c.registration.cost, CostKind::p2l);
+
+  o.grid_resolution_m = 2.0;  // r moves the association distance with it, as in every preset
+  o.window_size = 6;
+  o.cost = CostKind::p2d;
+  apply(o, c);
+  EXPECT_EQ(c.surface.grid_resolution_m, 2.0);
+  EXPECT_EQ(c.registration.association_distance_m, 2.0);
+  EXPECT_EQ(c.keyframes.window_size, 6);
+  EXPECT_EQ(c.registration.cost, CostKind::p2d);
+  EXPECT_EQ(c.features.detector.k, 12);  // the detector is the preset's
+}
+
+TEST(OdometryConfig, InvalidOverridesNameTheFieldAndLeaveTheConfig) {
+  const auto expect_refused = [](const PresetOverrides& o, const std::string& field,
+                                 const std::string& value) {
+    OdometryConfig c = preset("cfear3");
+    const std::string before = describe(c);
+    try {
+      apply(o, c);
+      ADD_FAILURE() << field << " = " << value << " accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.field(), field);
+      EXPECT_EQ(e.value(), value);
+    }
+    EXPECT_EQ(describe(c), before);
+  };
+  PresetOverrides f;
+  f.resample_factor = 0.5;
+  expect_refused(f, "resample_factor", "0.5");
+  f.resample_factor = std::numeric_limits<double>::quiet_NaN();
+  expect_refused(f, "resample_factor", "nan");
+  PresetOverrides r;
+  r.grid_resolution_m = -3.0;
+  expect_refused(r, "grid_resolution_m", "-3");
+  PresetOverrides s;
+  s.window_size = 0;
+  expect_refused(s, "window_size", "0");
+  // A valid field given with an invalid one changes nothing either.
+  s.resample_factor = 2.0;
+  expect_refused(s, "window_size", "0");
+}
+
 TEST(OdometryConfig, DetectorGateIsIntersectedWithTheOdometryRange) {
   OdometryConfig c;
   c.features.detector.min_range_m = 1.0;
