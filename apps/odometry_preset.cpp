@@ -19,7 +19,10 @@ void add_preset_override_options(CLI::App& cmd, PresetOverrideOptions& o) {
                  "[default: the preset's; cfear1/2 3.5, cfear3 3]");
   cmd.add_option("--resample", o.resample,
                  "Surface points: sampling grid of side r / F, 1-16 [default: the preset's 1; 2-3 "
-                 "lower the per-pair error at 2-3x the time]");
+                 "lower the per-pair error at 2-3.3x the time]");
+  cmd.add_option("--keyframe-resample", o.keyframe_resample,
+                 "Keyframes' own surface points on a grid of side r / F, 1-16; 0: --resample "
+                 "[default: 0; 2-3 lower the drift and the per-pair error at 1.2-1.7x the time]");
   cmd.add_option("--keyframes", o.keyframes,
                  "Keyframes registered against, s [default: the preset's; cfear1 1, cfear2 3, "
                  "cfear3 4]");
@@ -32,6 +35,7 @@ void apply_preset_overrides(const PresetOverrideOptions& o, odometry::OdometryCo
   odometry::PresetOverrides overrides;
   overrides.grid_resolution_m = o.grid_res;
   overrides.resample_factor = o.resample;
+  overrides.keyframe_resample_factor = o.keyframe_resample;
   overrides.window_size = o.keyframes;
   if (o.cost) overrides.cost = odometry::parse_cost(*o.cost, "--cost");
   try {
@@ -40,6 +44,7 @@ void apply_preset_overrides(const PresetOverrideOptions& o, odometry::OdometryCo
     // The config's field names, as the user typed them.
     const std::string flag = e.field() == "grid_resolution_m" ? "--grid-res"
                              : e.field() == "resample_factor" ? "--resample"
+                             : e.field() == "keyframe_resample_factor" ? "--keyframe-resample"
                              : e.field() == "window_size"     ? "--keyframes"
                                                               : e.field();
     throw ConfigError(flag, e.value(), e.reason());

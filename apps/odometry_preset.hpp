@@ -1,6 +1,7 @@
 // The odometry parameters the commands run a dataset sequence with: a
 // published preset, and CFEAR's Table I parameters (r, f, s, cost) the user
-// may set on top of it (--grid-res, --resample, --keyframes, --cost).
+// may set on top of it (--grid-res, --resample, --keyframes, --cost), with
+// the keyframes' own sampling grid (--keyframe-resample).
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -18,15 +19,17 @@ namespace bfar::cli {
 /// angles again: reverse_sweep is off. Throws ConfigError for an unknown preset.
 odometry::OdometryConfig odometry_preset_for(const std::string& preset, io::DatasetFormat format);
 
-/// The values of --grid-res, --resample, --keyframes and --cost (unset: the preset's).
+/// The values of --grid-res, --resample, --keyframe-resample, --keyframes and
+/// --cost (unset: the preset's).
 struct PresetOverrideOptions {
   std::optional<double> grid_res;
   std::optional<double> resample;
+  std::optional<double> keyframe_resample;
   std::optional<int> keyframes;
   std::optional<std::string> cost;
 };
 
-/// Adds the four options to `cmd`, bound to `options`.
+/// Adds the five options to `cmd`, bound to `options`.
 void add_preset_override_options(CLI::App& cmd, PresetOverrideOptions& options);
 
 /// odometry::apply of the given options to `config`; a ConfigError names

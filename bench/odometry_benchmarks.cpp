@@ -20,7 +20,8 @@
 // bfar-paper (a = 1, b = 20 on the paper's window, eval::GridSpec), and
 // cfear3-f2/kstrongest, cfear3-f3/kstrongest (cfear3 with the surface points
 // sampled on a grid of side r / 2 and r / 3: `--resample`, what its lower
-// per-pair error costs). The figures to compare are ratios between cases of
+// per-pair error costs) and cfear3-kf2/kstrongest, cfear3-kf3/kstrongest (only
+// the keyframes' points on the grid of r / 2 or r / 3: `--keyframe-resample`). The figures to compare are ratios between cases of
 // one run (same machine, same scans): e.g. bfar-paper's scans/s over
 // k-strongest's.
 #include <benchmark/benchmark.h>
@@ -29,6 +30,7 @@
 #include <cstdint>
 #include <exception>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -131,13 +133,19 @@ int main(int argc, char** argv) {
     paper.features.detector.scale = 1.0;
     paper.features.detector.offset = 20.0;
     register_case("cfear3/bfar-paper", paper);
-    for (const double f : {2.0, 3.0}) {
-      bfar::odometry::OdometryConfig denser = bfar::odometry::preset("cfear3");
+    // cfear3 with the scans' sampling factor f, or only the keyframes' (kf).
+    const auto cfear3_with = [](std::optional<double> f, std::optional<double> kf) {
+      bfar::odometry::OdometryConfig c = bfar::odometry::preset("cfear3");
       bfar::odometry::PresetOverrides overrides;
       overrides.resample_factor = f;
-      bfar::odometry::apply(overrides, denser);
-      register_case("cfear3-f" + std::to_string(static_cast<int>(f)) + "/kstrongest", denser);
-    }
+      overrides.keyframe_resample_factor = kf;
+      bfar::odometry::apply(overrides, c);
+      return c;
+    };
+    register_case("cfear3-f2/kstrongest", cfear3_with(2.0, std::nullopt));
+    register_case("cfear3-f3/kstrongest", cfear3_with(3.0, std::nullopt));
+    register_case("cfear3-kf2/kstrongest", cfear3_with(std::nullopt, 2.0));
+    register_case("cfear3-kf3/kstrongest", cfear3_with(std::nullopt, 3.0));
     benchmark::AddCustomContext("bfar_input", "simulated urban, seed 1, first " +
                                                   std::to_string(kFrames) +
                                                   " scans of 400 x 3768");

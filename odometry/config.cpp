@@ -127,11 +127,15 @@ void validate(const SurfaceSettings& c) {
   if (!std::isfinite(c.resample_factor) || c.resample_factor < 1.0 || c.resample_factor > 16.0) {
     fail("resample_factor", c.resample_factor, "must be in [1, 16]");
   }
+  const double kf = c.keyframe_resample_factor;
+  if (!std::isfinite(kf) || (kf != 0.0 && (kf < 1.0 || kf > 16.0))) {
+    fail("keyframe_resample_factor", kf, "must be 0 (resample_factor) or in [1, 16]");
+  }
   // The sampling grid must stay coarse enough for 32-bit cell coordinates
   // over the whole range (and for a sane number of cells).
-  if (c.grid_resolution_m / c.resample_factor < 0.05) {
+  if (c.grid_resolution_m / std::max(c.resample_factor, kf) < 0.05) {
     fail("grid_resolution_m", c.grid_resolution_m,
-         "r / resample_factor must be at least 0.05 m");
+         "r / resample_factor (and r / keyframe_resample_factor) must be at least 0.05 m");
   }
   require_at_least("min_points_per_cell", c.min_points_per_cell, 3);
   if (!std::isfinite(c.max_condition_number) || c.max_condition_number <= 1.0) {
@@ -180,6 +184,17 @@ void validate(const OdometryConfig& c) {
   validate(c.keyframes);
 }
 
+SurfaceSettings keyframe_surface_settings(const SurfaceSettings& surface) noexcept {
+  SurfaceSettings s = surface;
+  if (surface.keyframe_resample_factor != 0.0) s.resample_factor = surface.keyframe_resample_factor;
+  return s;
+}
+
+bool keyframes_resampled(const SurfaceSettings& surface) noexcept {
+  return surface.keyframe_resample_factor != 0.0 &&
+         surface.keyframe_resample_factor != surface.resample_factor;
+}
+
 void apply(const PresetOverrides& overrides, OdometryConfig& config) {
   OdometryConfig c = config;
   if (overrides.grid_resolution_m) {
@@ -187,6 +202,8 @@ void apply(const PresetOverrides& overrides, OdometryConfig& config) {
     c.registration.association_distance_m = *overrides.grid_resolution_m;
   }
   if (overrides.resample_factor) c.surface.resample_factor = *overrides.resample_factor;
+  if (overrides.keyframe_resample_factor)
+    c.surface.keyframe_resample_factor = *overrides.keyframe_resample_factor;
   if (overrides.window_size) c.keyframes.window_size = *overrides.window_size;
   if (overrides.cost) c.registration.cost = *overrides.cost;
   validate(c.surface);
@@ -209,7 +226,9 @@ std::string describe(const OdometryConfig& config) {
   const KeyframeSettings& k = config.keyframes;
   std::ostringstream out;
   out << bfar::describe(f.detector) << " range=[" << f.min_range_m << ", " << f.max_range_m
-      << "] m r=" << s.grid_resolution_m << " f=" << s.resample_factor << " s=" << k.window_size
+      << "] m r=" << s.grid_resolution_m << " f=" << s.resample_factor;
+  if (s.keyframe_resample_factor != 0.0) out << " keyframe_f=" << s.keyframe_resample_factor;
+  out << " s=" << k.window_size
       << " cost=" << to_string(r.cost) << " loss=" << to_string(r.loss) << "(" << r.loss_scale
       << ") weights=" << to_string(r.weighting)
       << " intensity_weighting=" << (s.intensity_weighting ? "on" : "off")

@@ -121,12 +121,24 @@ struct FeatureSettings {
 struct SurfaceSettings {
   double grid_resolution_m = 3.0;  ///< r: neighbourhood radius
   double resample_factor = 1.0;    ///< f: sampling grid of side r / f
+  /// The sampling grid of a keyframe's surface points, side r / this; 0: f
+  /// (CFEAR: a scan's one set of surface points later serves as the
+  /// keyframe). A denser keyframe grid gives a point-to-point residual a
+  /// target nearer along the surface (README, *Odometry*); the scan's own
+  /// points, the registration's sources, stay on the grid of f.
+  double keyframe_resample_factor = 0.0;
   int min_points_per_cell = 6;     ///< fewer neighbours within r: no surface point
   bool intensity_weighting = true; ///< weight mean and covariance by the detection value
   /// Reject a neighbourhood whose covariance has lambda_max / lambda_min
   /// above this (degenerate spread; its inverse would be meaningless).
   double max_condition_number = 1e5;
 };
+
+/// The settings a keyframe's surface points are extracted with: `surface`
+/// with keyframe_resample_factor as its resample_factor when one is set.
+SurfaceSettings keyframe_surface_settings(const SurfaceSettings& surface) noexcept;
+/// Whether keyframes get surface points of their own (a keyframe factor other than f).
+bool keyframes_resampled(const SurfaceSettings& surface) noexcept;
 
 /// Registration against the keyframe window (registration.hpp).
 struct RegistrationSettings {
@@ -186,17 +198,19 @@ OdometryConfig preset(std::string_view name, std::string_view dataset = "oxford"
 struct PresetOverrides {
   std::optional<double> grid_resolution_m;  ///< r; also the association distance, as in every preset
   std::optional<double> resample_factor;    ///< f
+  std::optional<double> keyframe_resample_factor;  ///< SurfaceSettings::keyframe_resample_factor
   std::optional<int> window_size;           ///< s, keyframes registered against
   std::optional<CostKind> cost;
 
   bool any() const noexcept {
-    return grid_resolution_m || resample_factor || window_size || cost;
+    return grid_resolution_m || resample_factor || keyframe_resample_factor || window_size || cost;
   }
 };
 
 /// `config` with the given overrides, validated: throws ConfigError naming
-/// the config field (grid_resolution_m, resample_factor, window_size) that
-/// is invalid, and leaves `config` unchanged then.
+/// the config field (grid_resolution_m, resample_factor,
+/// keyframe_resample_factor, window_size) that is invalid, and leaves
+/// `config` unchanged then.
 void apply(const PresetOverrides& overrides, OdometryConfig& config);
 
 /// Throw ConfigError naming the first invalid field (the member's own name

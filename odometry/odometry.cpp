@@ -197,7 +197,8 @@ void Odometry::startup_deskew(OdometryStep& step, const FrameFeatures& features,
     const Twist2 velocity = log_twist(io::between(first_pose, step.registration.pose), dt);
     if (!finite(velocity)) return;
     compensate_motion(startup_features_, velocity, compensated_);
-    surface_extractor_.extract(compensated_, config_.surface, startup_surface_);
+    surface_extractor_.extract(compensated_, keyframe_surface_settings(config_.surface),
+                               startup_surface_);
     compensate_motion(features, velocity, compensated_);
     surface_extractor_.extract(compensated_, config_.surface, startup_scan_surface_);
     const auto min_points = static_cast<std::size_t>(config_.registration.min_surface_points);
@@ -213,6 +214,15 @@ void Odometry::startup_deskew(OdometryStep& step, const FrameFeatures& features,
     surface_.swap(startup_scan_surface_);
   }
   step.surface_points = surface_.size();
+}
+
+std::span<const SurfacePoint> Odometry::keyframe_points(OdometryStep& step) {
+  if (!keyframes_resampled(config_.surface)) return surface_;
+  Laps laps;
+  surface_extractor_.extract(compensated_, keyframe_surface_settings(config_.surface),
+                             keyframe_surface_);
+  step.timings.surface_ms += laps.lap();
+  return keyframe_surface_;
 }
 
 void Odometry::accept(OdometryStep& step, const FrameFeatures& features,
@@ -234,7 +244,7 @@ void Odometry::accept(OdometryStep& step, const FrameFeatures& features,
   }
   if (first_keyframe || (registered && enough &&
                          keyframe_due(keyframes_.latest().pose, step.pose, config_.keyframes))) {
-    keyframes_.add(scans_, step.stamp_us, step.pose, surface_);
+    keyframes_.add(scans_, step.stamp_us, step.pose, keyframe_points(step));
     step.keyframe = true;
     if (first_keyframe && !velocity_known_) startup_features_ = features;
   }

@@ -23,7 +23,9 @@
 //  5. on success: T_{world<-i} = the registered pose and
 //     xi = log(T_{world<-i-1}^-1 T_{world<-i}) / dt; a keyframe is added
 //     when the pose is keyframe_distance_m / keyframe_angle_deg away from
-//     the last keyframe (or there is none yet);
+//     the last keyframe (or there is none yet), with the scan's surface
+//     points, or with points of its own on the keyframe grid
+//     (SurfaceSettings::keyframe_resample_factor);
 //     on failure (too few surface points or correspondences, no
 //     convergence, solver failure, NaN): T_{world<-i} = T_pred, flagged
 //     `degenerate`, xi and the keyframes unchanged, so the next good scan
@@ -53,6 +55,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "bfar/io/pose2.hpp"
@@ -146,6 +149,9 @@ class Odometry {
   RegistrationResult startup_align(const io::Pose2& prediction, double dt);
   bool needs_startup_deskew(const OdometryStep& step, const FrameFeatures& features) const noexcept;
   void startup_deskew(OdometryStep& step, const FrameFeatures& features, double dt);
+  /// The surface points the scan in compensated_ joins the keyframe window
+  /// with: surface_, or those of the keyframe grid (keyframe_surface_).
+  std::span<const SurfacePoint> keyframe_points(OdometryStep& step);
 
   OdometryConfig config_;                      // each stage reads its own settings of it
   std::optional<FeatureExtractor> extractor_;  // made on first process(scan)
@@ -168,6 +174,7 @@ class Odometry {
   /// start-up de-skew's scratch (odometry.cpp).
   FrameFeatures startup_features_;
   std::vector<SurfacePoint> startup_surface_, startup_scan_surface_;
+  std::vector<SurfacePoint> keyframe_surface_;  // a keyframe's own points (keyframe_resample_factor)
   KeyframeWindow startup_window_;
 };
 

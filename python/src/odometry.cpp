@@ -2,9 +2,10 @@
 //
 // The odometry settings come from a preset (odometry::preset(name, dataset))
 // with the detector and the backend replaced (OdometryConfig::features) and
-// CFEAR's r, f, s and cost set on top (odometry::PresetOverrides; keywords
-// grid_resolution_m, resample_factor, window_size, cost, named as the
-// config's fields so that a ConfigError names the keyword).
+// CFEAR's r, f, s and cost, and the keyframes' own grid, set on top
+// (odometry::PresetOverrides; keywords grid_resolution_m, resample_factor,
+// keyframe_resample_factor, window_size, cost, named as the config's fields
+// so that a ConfigError names the keyword).
 #include <nanobind/stl/filesystem.h>
 #include <nanobind/stl/optional.h>
 #include <nanobind/stl/string.h>
@@ -29,7 +30,7 @@ namespace bfar::python {
 namespace {
 
 struct Overrides {
-  std::optional<double> grid_resolution_m, resample_factor;
+  std::optional<double> grid_resolution_m, resample_factor, keyframe_resample_factor;
   std::optional<int> window_size;
   std::optional<std::string> cost;
 };
@@ -40,8 +41,8 @@ odometry::OdometryConfig make_config(const std::string& preset, const std::strin
   odometry::OdometryConfig config = odometry::preset(preset, dataset);
   if (!detector.is_none()) config.features.detector = config_of(detector);
   if (backend) config.features.backend = *backend;
-  odometry::PresetOverrides overrides{o.grid_resolution_m, o.resample_factor, o.window_size,
-                                      std::nullopt};
+  odometry::PresetOverrides overrides{o.grid_resolution_m, o.resample_factor,
+                                      o.keyframe_resample_factor, o.window_size, std::nullopt};
   if (o.cost) overrides.cost = odometry::parse_cost(*o.cost, "cost");
   odometry::apply(overrides, config);
   odometry::validate(config);
@@ -149,8 +150,8 @@ class PyOdometry {
 nb::object run(nb::handle sequence, const std::string& preset, std::optional<std::string> dataset,
                nb::handle detector, std::optional<std::string> backend,
                std::optional<double> grid_resolution_m, std::optional<double> resample_factor,
-               std::optional<int> window_size, std::optional<std::string> cost,
-               std::size_t threads, std::size_t begin, std::optional<std::size_t> end,
+               std::optional<double> keyframe_resample_factor, std::optional<int> window_size,
+               std::optional<std::string> cost, std::size_t threads, std::size_t begin, std::optional<std::size_t> end,
                std::size_t every, std::optional<std::vector<double>> lengths_m,
                std::optional<int> step, bool skip_bad) {
   std::optional<PySequence> opened;
@@ -164,7 +165,8 @@ nb::object run(nb::handle sequence, const std::string& preset, std::optional<std
   eval::RunOptions options;
   options.odometry = make_config(preset, dataset.value_or(io::to_string(seq->sequence.format())),
                                  detector, backend,
-                                 {grid_resolution_m, resample_factor, window_size, cost});
+                                 {grid_resolution_m, resample_factor, keyframe_resample_factor,
+                                  window_size, cost});
   options.threads = threads;
   options.begin = begin;
   options.end = end;
@@ -221,21 +223,24 @@ void bind_odometry(nb::module_& m) {
                          "detector: a bfar.Detector replacing the preset's; backend: its backend "
                          "name. grid_resolution_m, resample_factor, window_size, cost: CFEAR's r, "
                          "f, s and residual (p2l | p2d | p2p) instead of the preset's (r is also "
-                         "the association distance). Feed scans in order with process().")
+                         "the association distance); keyframe_resample_factor: the keyframes' own "
+                         "sampling grid r / F (0: f). Feed scans in order with process().")
       .def(
           "__init__",
           [](PyOdometry* self, const std::string& preset, const std::string& dataset,
              nb::handle detector, std::optional<std::string> backend,
              std::optional<double> grid_resolution_m, std::optional<double> resample_factor,
-             std::optional<int> window_size, std::optional<std::string> cost) {
+             std::optional<double> keyframe_resample_factor, std::optional<int> window_size,
+             std::optional<std::string> cost) {
             new (self) PyOdometry(make_config(preset, dataset, detector, backend,
-                                              {grid_resolution_m, resample_factor, window_size,
-                                               cost}));
+                                              {grid_resolution_m, resample_factor,
+                                               keyframe_resample_factor, window_size, cost}));
           },
           nb::arg("preset") = "cfear3", nb::kw_only(), nb::arg("dataset") = "oxford",
           nb::arg("detector") = nb::none(), nb::arg("backend") = nb::none(),
           nb::arg("grid_resolution_m") = nb::none(), nb::arg("resample_factor") = nb::none(),
-          nb::arg("window_size") = nb::none(), nb::arg("cost") = nb::none())
+          nb::arg("keyframe_resample_factor") = nb::none(), nb::arg("window_size") = nb::none(),
+          nb::arg("cost") = nb::none())
       .def("process", &PyOdometry::process, nb::arg("scan"), nb::arg("stamp_us") = nb::none(),
            nb::kw_only(), nb::arg("resolution") = nb::none(),
            "Processes the next scan (a bfar.Scan, or a 2-D array with stamp_us and resolution). "
@@ -251,15 +256,17 @@ void bind_odometry(nb::module_& m) {
   m.def("run_odometry", &run, nb::arg("sequence"), nb::kw_only(), nb::arg("preset") = "cfear3",
         nb::arg("dataset") = nb::none(), nb::arg("detector") = nb::none(),
         nb::arg("backend") = nb::none(), nb::arg("grid_resolution_m") = nb::none(),
-        nb::arg("resample_factor") = nb::none(), nb::arg("window_size") = nb::none(),
-        nb::arg("cost") = nb::none(), nb::arg("threads") = 1, nb::arg("begin") = 0,
+        nb::arg("resample_factor") = nb::none(), nb::arg("keyframe_resample_factor") = nb::none(),
+        nb::arg("window_size") = nb::none(), nb::arg("cost") = nb::none(), nb::arg("threads") = 1,
+        nb::arg("begin") = 0,
         nb::arg("end") = nb::none(), nb::arg("every") = 1, nb::arg("lengths_m") = nb::none(),
         nb::arg("step") = nb::none(),
         nb::arg("skip_bad") = false,
         "Runs odometry over a whole sequence (a path or a bfar.Sequence; eval/sequence_run.hpp) "
         "with `threads` detection workers, and evaluates it against the ground truth. dataset: "
         "the preset's dataset (None: the sequence's format). grid_resolution_m, "
-        "resample_factor, window_size, cost: as for Odometry. begin / end / every: scans begin, "
+        "resample_factor, keyframe_resample_factor, window_size, cost: as for Odometry. begin / "
+        "end / every: scans begin, "
         "begin + every, ... before end (every > 1: a lower frame rate, the ground truth composed "
         "across the skipped scans). lengths_m / step: KITTI drift "
         "segment lengths and start step. skip_bad: skip a scan that cannot be read or that the "

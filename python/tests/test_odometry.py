@@ -103,7 +103,12 @@ def test_cfear_parameters_on_top_of_the_preset(sim_folder):
     assert np.allclose(poses, denser.poses, rtol=0, atol=1e-9)
     other = bfar.run_odometry(seq, end=12, grid_resolution_m=2.5, window_size=2, cost="p2l")
     assert not np.allclose(other.poses, preset.poses)
-    for keyword, value in [("resample_factor", 0.5), ("window_size", 0),
+    keyframes = bfar.run_odometry(seq, end=12, keyframe_resample_factor=3.0)
+    # The scans keep their own grid (the counts move only with the de-skew's velocity).
+    assert keyframes.mean_surface_points == pytest.approx(preset.mean_surface_points, rel=0.05)
+    assert not np.allclose(keyframes.poses, preset.poses)
+    for keyword, value in [("resample_factor", 0.5), ("keyframe_resample_factor", 0.5),
+                           ("window_size", 0),
                            ("grid_resolution_m", -3.0), ("cost", "p3p")]:
         with pytest.raises(bfar.ConfigError) as info:
             bfar.run_odometry(seq, end=12, **{keyword: value})

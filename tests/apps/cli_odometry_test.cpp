@@ -146,17 +146,22 @@ TEST_F(CliOdometry, PresetOverridesReachTheRun) {
     return r.status == 0 ? nlohmann::json::parse(r.out)["runs"][0] : nlohmann::json();
   };
   const auto preset = run(""), denser = run(" --resample 2"),
-             other = run(" --grid-res 2.5 --keyframes 2 --cost p2l");
+             other = run(" --grid-res 2.5 --keyframes 2 --cost p2l"),
+             keyframes = run(" --keyframe-resample 3");
   const auto config = [](const nlohmann::json& j) { return j["odometry_config"].get<std::string>(); };
   EXPECT_NE(config(preset).find("r=3 f=1 s=4 cost=p2p"), std::string::npos) << config(preset);
   EXPECT_NE(config(denser).find("r=3 f=2 s=4 cost=p2p"), std::string::npos) << config(denser);
   EXPECT_NE(config(other).find("r=2.5 f=1 s=2 cost=p2l"), std::string::npos) << config(other);
   EXPECT_NE(config(other).find("association=2.5 m"), std::string::npos) << config(other);
   EXPECT_NE(config(denser).find("kstrongest k=40 z_min=60"), std::string::npos);  // the preset's detector
+  EXPECT_NE(config(keyframes).find("r=3 f=1 keyframe_f=3 s=4"), std::string::npos)
+      << config(keyframes);
   // They ran: more surface points on the denser grid, a different estimate, still a good one.
   const auto rpe = [](const nlohmann::json& j) { return j["rpe"]["trans_mean_pct"].get<double>(); };
   EXPECT_NE(rpe(denser), rpe(preset));
   EXPECT_NE(rpe(other), rpe(preset));
+  EXPECT_NE(rpe(keyframes), rpe(preset));
+  EXPECT_LT(rpe(keyframes), kRpeBoundPct);
   EXPECT_LT(rpe(denser), kRpeBoundPct);
 }
 
@@ -220,7 +225,8 @@ TEST_F(CliOdometry, BadInputIsOneClearLine) {
   EXPECT_NE(resolution.err.find("--resolution"), std::string::npos) << resolution.err;
   EXPECT_EQ(count_lines(resolution.err), 1u) << resolution.err;
 
-  for (const char* bad : {"--resample 0.5", "--keyframes 0", "--grid-res -3", "--cost p3p"}) {
+  for (const char* bad : {"--resample 0.5", "--keyframe-resample 0.5", "--keyframes 0",
+                          "--grid-res -3", "--cost p3p"}) {
     const Result r = bfar("odometry " + sequence().string() + " " + bad + " --json");
     EXPECT_NE(r.status, 0) << bad;
     const std::string flag = std::string(bad).substr(0, std::string(bad).find(' '));

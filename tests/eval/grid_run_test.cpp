@@ -199,6 +199,13 @@ TEST_F(GridRunTest, FingerprintCoversEverythingButTheCell) {
   s.sequences[0].odometry.surface.grid_resolution_m = 3.5;
   EXPECT_NE(fp(s), reference);
   s = base;
+  s.sequences[0].odometry.surface.keyframe_resample_factor = 3.0;
+  EXPECT_NE(fp(s), reference);
+  EXPECT_NE(Grid(s).fingerprint_text(0).find("odometry.keyframe_resample_factor=3\n"),
+            std::string::npos);
+  // Unset, the line is absent: grids stored before the field keep their fingerprint.
+  EXPECT_EQ(Grid(base).fingerprint_text(0).find("keyframe_resample_factor"), std::string::npos);
+  s = base;
   s.sequences[0].odometry.registration.max_rounds = 3;
   EXPECT_NE(fp(s), reference);
   s = base;

@@ -153,6 +153,17 @@ TEST(OdometryConfig, OverridesReplaceOnlyWhatIsGiven) {
   EXPECT_EQ(c.surface.grid_resolution_m, 3.5);  // cfear1's r, untouched
   EXPECT_EQ(c.registration.cost, CostKind::p2l);
 
+  EXPECT_EQ(c.surface.keyframe_resample_factor, 0.0);  // keyframes: the scan's own points
+  EXPECT_FALSE(keyframes_resampled(c.surface));
+  o.keyframe_resample_factor = 3.0;
+  apply(o, c);
+  EXPECT_TRUE(keyframes_resampled(c.surface));
+  EXPECT_EQ(keyframe_surface_settings(c.surface).resample_factor, 3.0);
+  EXPECT_NE(describe(c).find(" f=2 keyframe_f=3 "), std::string::npos) << describe(c);
+  o.keyframe_resample_factor = 2.0;  // the same grid as the scan's: nothing of their own
+  apply(o, c);
+  EXPECT_FALSE(keyframes_resampled(c.surface));
+
   o.grid_resolution_m = 2.0;  // r moves the association distance with it, as in every preset
   o.window_size = 6;
   o.cost = CostKind::p2d;
@@ -183,6 +194,11 @@ TEST(OdometryConfig, InvalidOverridesNameTheFieldAndLeaveTheConfig) {
   expect_refused(f, "resample_factor", "0.5");
   f.resample_factor = std::numeric_limits<double>::quiet_NaN();
   expect_refused(f, "resample_factor", "nan");
+  PresetOverrides k;
+  k.keyframe_resample_factor = 0.5;
+  expect_refused(k, "keyframe_resample_factor", "0.5");
+  k.keyframe_resample_factor = 17.0;
+  expect_refused(k, "keyframe_resample_factor", "17");
   PresetOverrides r;
   r.grid_resolution_m = -3.0;
   expect_refused(r, "grid_resolution_m", "-3");

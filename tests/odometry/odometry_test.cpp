@@ -172,6 +172,48 @@ TEST_F(SyntheticSequence, EveryCostAndLossTracks) {
   EXPECT_EQ(c.degenerate, 0u);
 }
 
+// Keyframes on a denser grid of their own (keyframe_resample_factor): each
+// keyframe holds more points than its scan registered with, the estimate
+// changes and still tracks; the factor equal to f is the preset, bit for bit.
+TEST_F(SyntheticSequence, KeyframesOnTheirOwnGridTrack) {
+  std::vector<OdometryStep> plain, same;
+  const Drift base = run(preset("cfear3"), &plain);
+  OdometryConfig equal = preset("cfear3");
+  equal.surface.keyframe_resample_factor = equal.surface.resample_factor;
+  run(equal, &same);
+  ASSERT_EQ(same.size(), plain.size());
+  for (std::size_t i = 0; i < plain.size(); ++i) {
+    EXPECT_EQ(same[i].pose.x, plain[i].pose.x) << i;
+    EXPECT_EQ(same[i].pose.yaw, plain[i].pose.yaw) << i;
+  }
+
+  OdometryConfig dense = preset("cfear3");
+  dense.surface.keyframe_resample_factor = 3.0;
+  std::vector<OdometryStep> steps;
+  const Drift d = run(dense, &steps);
+  std::printf("cfear3, keyframes at r/3: %.3f %%, %.3f deg, mean step error %.4f m %.4f deg "
+              "(r: %.3f %%, %.4f m)\n",
+              d.final_translation_percent, d.final_yaw_deg, d.mean_rpe_m, d.mean_rpe_deg,
+              base.final_translation_percent, base.mean_rpe_m);
+  // Measured 0.022 %, 0.050 m per step (the preset: 0.97 %, 0.094 m): bounds
+  // about 1.5x above, and below the preset's own figures.
+  EXPECT_LT(d.final_translation_percent, 0.6);
+  EXPECT_LT(d.mean_rpe_m, 0.075);
+  EXPECT_LT(d.mean_rpe_m, 0.8 * base.mean_rpe_m);
+  EXPECT_LT(d.mean_rpe_deg, 0.1);
+  EXPECT_EQ(d.degenerate, 0u);
+  EXPECT_NE(steps.back().pose.x, plain.back().pose.x);
+  // The window's latest keyframe is the last scan that became one, on its own grid.
+  Odometry odometry(dense);
+  std::size_t scan_points = 0;
+  for (std::size_t i = 0; i < 10; ++i) {
+    const OdometryStep step = odometry.process(seq().scans[i].view(), seq().stamps[i]);
+    if (step.keyframe) scan_points = step.surface_points;
+  }
+  ASSERT_GT(scan_points, 0u);
+  EXPECT_GT(odometry.keyframes().latest().points.size(), 2 * scan_points);
+}
+
 TEST_F(SyntheticSequence, DetectionAheadOnThreadsGivesIdenticalResults) {
   const OdometryConfig config = preset("cfear3");
   const std::size_t n = 12;
