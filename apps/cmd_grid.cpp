@@ -77,7 +77,6 @@ struct GridCommand {
 
 // The command-line option of a library field.
 std::string option_of(const std::string& field) {
-  if (field.rfind("--", 0) == 0) return field;  // already an option
   if (field == "a") return "--a";
   if (field == "b") return "--b";
   if (field == "pfa_ub") return "--pfa-ub";

@@ -441,7 +441,11 @@ void run_benchmark(const OdometryCommand& cmd) {
   }
   const odometry::SurfaceSettings& surface = config.odometry.surface;
   std::cout << "bfar odometry benchmark: preset " << cmd.preset << " (r " << surface.grid_resolution_m
-            << " m, f " << surface.resample_factor << ", s " << config.odometry.keyframes.window_size
+            << " m, f " << surface.resample_factor
+            << (odometry::keyframes_resampled(surface)
+                    ? ", keyframes f " + number_text(surface.keyframe_resample_factor)
+                    : std::string())
+            << ", s " << config.odometry.keyframes.window_size
             << ", " << odometry::to_string(config.odometry.registration.cost) << "), "
             << sequences.size()
             << " simulated sequences of >= " << cmd.length_m << " m (cached in "

@@ -80,6 +80,7 @@ std::optional<DetectorConfig> custom_detector(const CLI::App& cmd, const Detecto
 }
 
 std::string option_for_field(const std::string& field) {
+  if (field.rfind("--", 0) == 0) return field;  // already named as an option (--detector ...)
   static const std::map<std::string, std::string> options = {
       {"min_train_cells", "--min-train"}, {"trim_lo", "--trim"},      {"trim_hi", "--trim"},
       {"z_min", "--zmin"},                {"min_range_m", "--min-range"},
@@ -92,11 +93,7 @@ std::string option_for_field(const std::string& field) {
 }
 
 DetectorConfig to_config(const DetectorOptions& o) {
-  // Fields the parsers already named as options (--detector ...) keep their name.
-  const auto option_of = [](const std::string& field) {
-    return field.rfind("--", 0) == 0 ? field : option_for_field(field);
-  };
-  return with_options(option_of, [&] {
+  return with_options(option_for_field, [&] {
     DetectorConfig c;
     c.detector = parse_detector(o.detector, "--detector");
     c.estimator = parse_estimator(o.estimator, "--estimator");

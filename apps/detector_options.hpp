@@ -60,7 +60,8 @@ bool detector_options_given(const CLI::App& cmd, const DetectorOptions& options)
 std::optional<DetectorConfig> custom_detector(const CLI::App& cmd, const DetectorOptions& options);
 
 /// The option that sets field `field` of DetectorConfig or of the threshold
-/// math ("train" -> "--train", "noise_power" -> "--noise-power").
+/// math ("train" -> "--train", "noise_power" -> "--noise-power"); a field
+/// already named as an option ("--resample") as it is.
 std::string option_for_field(const std::string& field);
 
 }  // namespace bfar::cli

@@ -1,6 +1,6 @@
 #include "bfar/apps/odometry_preset.hpp"
 
-#include "bfar/core/error.hpp"
+#include "bfar/apps/cli_errors.hpp"
 
 namespace bfar::cli {
 
@@ -19,7 +19,7 @@ void add_preset_override_options(CLI::App& cmd, PresetOverrideOptions& o) {
                  "[default: the preset's; cfear1/2 3.5, cfear3 3]");
   cmd.add_option("--resample", o.resample,
                  "Surface points: sampling grid of side r / F, 1-16 [default: the preset's 1; 2-3 "
-                 "lower the per-pair error at 2-3.3x the time]");
+                 "lower the per-pair error at 1.8-3.3x the time]");
   cmd.add_option("--keyframe-resample", o.keyframe_resample,
                  "Keyframes' own surface points on a grid of side r / F, 1-16; 0: --resample "
                  "[default: 0; 2-3 lower the drift and the per-pair error at 1.2-1.7x the time]");
@@ -38,17 +38,11 @@ void apply_preset_overrides(const PresetOverrideOptions& o, odometry::OdometryCo
   overrides.keyframe_resample_factor = o.keyframe_resample;
   overrides.window_size = o.keyframes;
   if (o.cost) overrides.cost = odometry::parse_cost(*o.cost, "--cost");
-  try {
-    odometry::apply(overrides, config);
-  } catch (const ConfigError& e) {
-    // The config's field names, as the user typed them.
-    const std::string flag = e.field() == "grid_resolution_m" ? "--grid-res"
-                             : e.field() == "resample_factor" ? "--resample"
-                             : e.field() == "keyframe_resample_factor" ? "--keyframe-resample"
-                             : e.field() == "window_size"     ? "--keyframes"
-                                                              : e.field();
-    throw ConfigError(flag, e.value(), e.reason());
-  }
+  with_options(FieldOptions{{"grid_resolution_m", "--grid-res"},
+                            {"resample_factor", "--resample"},
+                            {"keyframe_resample_factor", "--keyframe-resample"},
+                            {"window_size", "--keyframes"}},
+               [&] { odometry::apply(overrides, config); });
 }
 
 odometry::OdometryConfig odometry_config_for(const std::string& preset,

@@ -127,15 +127,22 @@ void validate(const SurfaceSettings& c) {
   if (!std::isfinite(c.resample_factor) || c.resample_factor < 1.0 || c.resample_factor > 16.0) {
     fail("resample_factor", c.resample_factor, "must be in [1, 16]");
   }
+  // A keyframe grid of its own is at least as fine as the scan's: a sparser
+  // keyframe than the scan that made it would undercut min_surface_points.
   const double kf = c.keyframe_resample_factor;
-  if (!std::isfinite(kf) || (kf != 0.0 && (kf < 1.0 || kf > 16.0))) {
-    fail("keyframe_resample_factor", kf, "must be 0 (resample_factor) or in [1, 16]");
+  if (!std::isfinite(kf) || (kf != 0.0 && (kf < c.resample_factor || kf > 16.0))) {
+    fail("keyframe_resample_factor", kf,
+         "must be 0 (resample_factor) or in [resample_factor = " + number_text(c.resample_factor) +
+             ", 16]");
   }
   // The sampling grid must stay coarse enough for 32-bit cell coordinates
   // over the whole range (and for a sane number of cells).
-  if (c.grid_resolution_m / std::max(c.resample_factor, kf) < 0.05) {
+  if (c.grid_resolution_m / c.resample_factor < 0.05) {
     fail("grid_resolution_m", c.grid_resolution_m,
-         "r / resample_factor (and r / keyframe_resample_factor) must be at least 0.05 m");
+         "r / resample_factor must be at least 0.05 m");
+  }
+  if (c.grid_resolution_m / std::max(kf, 1.0) < 0.05) {
+    fail("keyframe_resample_factor", kf, "r / keyframe_resample_factor must be at least 0.05 m");
   }
   require_at_least("min_points_per_cell", c.min_points_per_cell, 3);
   if (!std::isfinite(c.max_condition_number) || c.max_condition_number <= 1.0) {
@@ -227,7 +234,7 @@ std::string describe(const OdometryConfig& config) {
   std::ostringstream out;
   out << bfar::describe(f.detector) << " range=[" << f.min_range_m << ", " << f.max_range_m
       << "] m r=" << s.grid_resolution_m << " f=" << s.resample_factor;
-  if (s.keyframe_resample_factor != 0.0) out << " keyframe_f=" << s.keyframe_resample_factor;
+  if (keyframes_resampled(s)) out << " keyframe_f=" << s.keyframe_resample_factor;
   out << " s=" << k.window_size
       << " cost=" << to_string(r.cost) << " loss=" << to_string(r.loss) << "(" << r.loss_scale
       << ") weights=" << to_string(r.weighting)

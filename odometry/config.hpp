@@ -188,23 +188,21 @@ struct OdometryConfig {
 /// Throws ConfigError("preset", name, ...) or ConfigError("dataset", ...).
 OdometryConfig preset(std::string_view name, std::string_view dataset = "oxford");
 
-/// CFEAR's Table I parameters set on top of a preset (the CLI's --grid-res,
-/// --resample, --keyframes, --cost; Python's keywords of the same names):
-/// each given value replaces the preset's. The published presets use f = 1;
-/// a denser sampling grid (f = 2 or 3) averages away part of the surface
-/// points' dependence on where the grid's cells fall, measured on simulated
-/// sequences as 20-40 % less per-pair error at 2-3x the odometry's time
-/// (README, *On real data*).
+/// CFEAR's Table I parameters set on top of a preset, and the keyframes' own
+/// sampling grid (the CLI's --grid-res, --resample, --keyframe-resample,
+/// --keyframes, --cost; Python's keywords grid_resolution_m,
+/// resample_factor, keyframe_resample_factor, window_size, cost): each
+/// given value replaces the preset's. The published presets use f = 1; a
+/// denser sampling grid averages away part of the surface points'
+/// dependence on where the grid's cells fall, measured on six simulated 2 km
+/// drives as 12-37 % less per-pair error at 1.2-3.3x the odometry's time
+/// (README, *Odometry*).
 struct PresetOverrides {
   std::optional<double> grid_resolution_m;  ///< r; also the association distance, as in every preset
   std::optional<double> resample_factor;    ///< f
   std::optional<double> keyframe_resample_factor;  ///< SurfaceSettings::keyframe_resample_factor
   std::optional<int> window_size;           ///< s, keyframes registered against
   std::optional<CostKind> cost;
-
-  bool any() const noexcept {
-    return grid_resolution_m || resample_factor || keyframe_resample_factor || window_size || cost;
-  }
 };
 
 /// `config` with the given overrides, validated: throws ConfigError naming

@@ -196,11 +196,14 @@ void Odometry::startup_deskew(OdometryStep& step, const FrameFeatures& features,
   for (int round = 0; round < kStartupRounds; ++round) {
     const Twist2 velocity = log_twist(io::between(first_pose, step.registration.pose), dt);
     if (!finite(velocity)) return;
-    compensate_motion(startup_features_, velocity, compensated_);
-    surface_extractor_.extract(compensated_, keyframe_surface_settings(config_.surface),
+    // Both clouds into the scratch buffer: compensated_ keeps the scan's
+    // points that surface_ was made of until a round succeeds (accept() may
+    // extract the keyframe's own points from them).
+    compensate_motion(startup_features_, velocity, startup_compensated_);
+    surface_extractor_.extract(startup_compensated_, keyframe_surface_settings(config_.surface),
                                startup_surface_);
-    compensate_motion(features, velocity, compensated_);
-    surface_extractor_.extract(compensated_, config_.surface, startup_scan_surface_);
+    compensate_motion(features, velocity, startup_compensated_);
+    surface_extractor_.extract(startup_compensated_, config_.surface, startup_scan_surface_);
     const auto min_points = static_cast<std::size_t>(config_.registration.min_surface_points);
     if (startup_surface_.size() < min_points || startup_scan_surface_.size() < min_points) return;
     startup_window_.clear();
@@ -212,8 +215,9 @@ void Odometry::startup_deskew(OdometryStep& step, const FrameFeatures& features,
     keyframes_.clear();
     keyframes_.add(first_index, first_stamp, first_pose, startup_surface_);
     surface_.swap(startup_scan_surface_);
+    compensated_.swap(startup_compensated_);
+    step.surface_points = surface_.size();
   }
-  step.surface_points = surface_.size();
 }
 
 std::span<const SurfacePoint> Odometry::keyframe_points(OdometryStep& step) {

@@ -174,6 +174,7 @@ class Odometry {
   /// start-up de-skew's scratch (odometry.cpp).
   FrameFeatures startup_features_;
   std::vector<SurfacePoint> startup_surface_, startup_scan_surface_;
+  std::vector<RadarPoint> startup_compensated_;  // a start-up round's clouds, until it succeeds
   std::vector<SurfacePoint> keyframe_surface_;  // a keyframe's own points (keyframe_resample_factor)
   KeyframeWindow startup_window_;
 };

@@ -51,8 +51,9 @@ void add_odometry(Lines& l, const odometry::OdometryConfig& c) {
   l.add("odometry.motion_compensation", c.features.motion_compensation);
   l.add("odometry.grid_resolution_m", c.surface.grid_resolution_m);
   l.add("odometry.resample_factor", c.surface.resample_factor);
-  // Only when set, so that the grids stored before it existed keep their fingerprint.
-  if (c.surface.keyframe_resample_factor != 0.0)
+  // Only when keyframes get points of their own: a factor of 0 or f runs as
+  // the grids stored before the field existed did, and keeps their fingerprint.
+  if (odometry::keyframes_resampled(c.surface))
     l.add("odometry.keyframe_resample_factor", c.surface.keyframe_resample_factor);
   l.add("odometry.min_points_per_cell", c.surface.min_points_per_cell);
   l.add("odometry.intensity_weighting", c.surface.intensity_weighting);

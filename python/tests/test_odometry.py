@@ -113,8 +113,9 @@ def test_cfear_parameters_on_top_of_the_preset(sim_folder):
         with pytest.raises(bfar.ConfigError) as info:
             bfar.run_odometry(seq, end=12, **{keyword: value})
         assert info.value.field == keyword
-        with pytest.raises(bfar.ConfigError):
+        with pytest.raises(bfar.ConfigError) as info:
             bfar.Odometry(**{keyword: value})
+        assert info.value.field == keyword
 
 
 def test_run_over_a_simulated_sequence(sim_folder, tmp_path):

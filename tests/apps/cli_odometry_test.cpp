@@ -156,7 +156,7 @@ TEST_F(CliOdometry, PresetOverridesReachTheRun) {
   EXPECT_NE(config(denser).find("kstrongest k=40 z_min=60"), std::string::npos);  // the preset's detector
   EXPECT_NE(config(keyframes).find("r=3 f=1 keyframe_f=3 s=4"), std::string::npos)
       << config(keyframes);
-  // They ran: more surface points on the denser grid, a different estimate, still a good one.
+  // They ran: a different estimate each, still a good one.
   const auto rpe = [](const nlohmann::json& j) { return j["rpe"]["trans_mean_pct"].get<double>(); };
   EXPECT_NE(rpe(denser), rpe(preset));
   EXPECT_NE(rpe(other), rpe(preset));

@@ -261,6 +261,10 @@ TEST_F(CliShow, ErrorsAreOneLineNamingTheOptionAndLeaveNoFile) {
     EXPECT_NE(r.err.find(c.expected), std::string::npos) << c.args << ": " << r.err;
     EXPECT_FALSE(fs::exists(png)) << c.args;
   }
+  // The CFEAR options keep their own name (not "----resample").
+  const Result resample =
+      bfar("show " + seq + " --surface --resample 20 --out " + out("error.png").string());
+  EXPECT_EQ(resample.err.rfind("bfar: --resample = 20:", 0), 0u) << resample.err;
   // An output folder that does not exist: the error names the file.
   const fs::path nowhere = scratch_root() / "no-such-folder" / "x.png";
   const Result r = bfar("show " + file + " --out " + nowhere.string());

@@ -199,6 +199,15 @@ TEST(OdometryConfig, InvalidOverridesNameTheFieldAndLeaveTheConfig) {
   expect_refused(k, "keyframe_resample_factor", "0.5");
   k.keyframe_resample_factor = 17.0;
   expect_refused(k, "keyframe_resample_factor", "17");
+  k.keyframe_resample_factor = std::numeric_limits<double>::quiet_NaN();
+  expect_refused(k, "keyframe_resample_factor", "nan");
+  k.resample_factor = 3.0;  // a keyframe grid coarser than the scan's
+  k.keyframe_resample_factor = 2.0;
+  expect_refused(k, "keyframe_resample_factor", "2");
+  PresetOverrides fine;  // r / 16 = 0.03 m: too fine a keyframe grid, named as such
+  fine.grid_resolution_m = 0.5;
+  fine.keyframe_resample_factor = 16.0;
+  expect_refused(fine, "keyframe_resample_factor", "16");
   PresetOverrides r;
   r.grid_resolution_m = -3.0;
   expect_refused(r, "grid_resolution_m", "-3");

@@ -184,6 +184,7 @@ TEST_F(SyntheticSequence, KeyframesOnTheirOwnGridTrack) {
   ASSERT_EQ(same.size(), plain.size());
   for (std::size_t i = 0; i < plain.size(); ++i) {
     EXPECT_EQ(same[i].pose.x, plain[i].pose.x) << i;
+    EXPECT_EQ(same[i].pose.y, plain[i].pose.y) << i;
     EXPECT_EQ(same[i].pose.yaw, plain[i].pose.yaw) << i;
   }
 
@@ -195,9 +196,11 @@ TEST_F(SyntheticSequence, KeyframesOnTheirOwnGridTrack) {
               "(r: %.3f %%, %.4f m)\n",
               d.final_translation_percent, d.final_yaw_deg, d.mean_rpe_m, d.mean_rpe_deg,
               base.final_translation_percent, base.mean_rpe_m);
-  // Measured 0.022 %, 0.050 m per step (the preset: 0.97 %, 0.094 m): bounds
-  // about 1.5x above, and below the preset's own figures.
-  EXPECT_LT(d.final_translation_percent, 0.6);
+  // Measured 0.022 % end-point drift, 0.050 m and 0.067 deg per step (the
+  // preset: 0.97 %, 0.094 m, 0.106 deg). The per-step bounds sit 1.5x above
+  // and under the preset's own figures; the end-point drift, one lucky
+  // number of a single run, is held at half the preset's.
+  EXPECT_LT(d.final_translation_percent, 0.5);
   EXPECT_LT(d.mean_rpe_m, 0.075);
   EXPECT_LT(d.mean_rpe_m, 0.8 * base.mean_rpe_m);
   EXPECT_LT(d.mean_rpe_deg, 0.1);
