@@ -280,7 +280,7 @@ void run_datasets(const OdometryCommand& cmd, const CLI::App& sub) {
     run.detector = d.detector == DetectorKind::kstrongest
                        ? kstrongest_of(d)
                        : NamedDetector{std::string(to_string(d.detector)), d, describe(d)};
-    odometry::validate(run.config);
+    odometry::validate(run.config.features);  // the rest: odometry_config_for
     runs.push_back(std::move(run));
   }
   std::vector<Run*> todo;

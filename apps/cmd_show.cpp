@@ -86,7 +86,7 @@ odometry::OdometryConfig config_for(const ShowCommand& o, io::DatasetFormat form
     odometry::OdometryConfig config = odometry_config_for(o.preset, o.overrides, format);
     config.features.backend = o.backend;
     if (detector) config.features.detector = *detector;
-    odometry::validate(config);
+    odometry::validate(config.features);  // the rest: odometry_config_for
     return config;
   });
 }

@@ -31,7 +31,10 @@ void add_preset_override_options(CLI::App& cmd, PresetOverrideOptions& o) {
                  "cfear3 p2p]");
 }
 
-void apply_preset_overrides(const PresetOverrideOptions& o, odometry::OdometryConfig& config) {
+odometry::OdometryConfig odometry_config_for(const std::string& preset,
+                                             const PresetOverrideOptions& o,
+                                             io::DatasetFormat format) {
+  odometry::OdometryConfig config = odometry_preset_for(preset, format);
   odometry::PresetOverrides overrides;
   overrides.grid_resolution_m = o.grid_res;
   overrides.resample_factor = o.resample;
@@ -43,14 +46,7 @@ void apply_preset_overrides(const PresetOverrideOptions& o, odometry::OdometryCo
                             {"keyframe_resample_factor", "--keyframe-resample"},
                             {"window_size", "--keyframes"}},
                [&] { odometry::apply(overrides, config); });
-}
-
-odometry::OdometryConfig odometry_config_for(const std::string& preset,
-                                             const PresetOverrideOptions& options,
-                                             io::DatasetFormat format) {
-  odometry::OdometryConfig c = odometry_preset_for(preset, format);
-  apply_preset_overrides(options, c);
-  return c;
+  return config;
 }
 
 }  // namespace bfar::cli

@@ -32,12 +32,9 @@ struct PresetOverrideOptions {
 /// Adds the five options to `cmd`, bound to `options`.
 void add_preset_override_options(CLI::App& cmd, PresetOverrideOptions& options);
 
-/// odometry::apply of the given options to `config`; a ConfigError names
-/// the command-line option (e.g. "--resample") and its value, and `config`
-/// is left as it was.
-void apply_preset_overrides(const PresetOverrideOptions& options, odometry::OdometryConfig& config);
-
-/// odometry_preset_for(preset, format) with the options applied.
+/// odometry_preset_for(preset, format) with the options applied
+/// (odometry::apply, validated); a ConfigError names the command-line
+/// option (e.g. "--resample") and its value.
 odometry::OdometryConfig odometry_config_for(const std::string& preset,
                                              const PresetOverrideOptions& options,
                                              io::DatasetFormat format);

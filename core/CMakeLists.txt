@@ -6,7 +6,8 @@
 # backend), estimator_tables.hpp (the per-window-size estimators and uint8
 # lookup tables every backend builds) and vector_loops.hpp (BFAR_VECTOR_LOOPS:
 # the sanitizer lane's per-access UBSan checks off where long loops must
-# vectorise) are internal and not installed.
+# vectorise) and fnv1a.hpp (the content keys of grid fingerprints and simulator
+# output) are internal and not installed.
 find_package(TBB REQUIRED)
 bfar_library(core SOURCES
   detections.cpp

@@ -2,10 +2,10 @@
 
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <string>
 
 #include "bfar/core/error.hpp"
+#include "bfar/core/fnv1a.hpp"
 #include "bfar/sim/random.hpp"
 
 namespace bfar::sim {
@@ -114,27 +114,22 @@ double Simulator::path_length_m() const noexcept { return trajectory_.distance_a
 
 // FNV-1a over the stamps and poses (their bytes), the first scan and the last.
 std::string Simulator::output_key() const {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  const auto add = [&](const void* p, std::size_t n) {
-    for (std::size_t i = 0; i < n; ++i) h = (h ^ static_cast<const unsigned char*>(p)[i]) * 0x100000001b3ull;
-  };
+  Fnv1a h;
   for (std::size_t i = 0; i < frames_; ++i) {
     const std::int64_t stamp = stamp_us(i);
     const io::Pose2 p = pose(i);
-    add(&stamp, sizeof stamp);
-    add(&p.x, sizeof p.x);
-    add(&p.y, sizeof p.y);
-    add(&p.yaw, sizeof p.yaw);
+    h.add(&stamp, sizeof stamp);
+    h.add(&p.x, sizeof p.x);
+    h.add(&p.y, sizeof p.y);
+    h.add(&p.yaw, sizeof p.yaw);
   }
   ScanRenderer renderer = make_renderer();
   ScanU8 scan;
   for (const std::size_t i : {std::size_t{0}, frames_ - 1}) {
     render(i, renderer, scan);
-    add(scan.data.data(), scan.data.size());
+    h.add(scan.data.data(), scan.data.size());
   }
-  char text[17];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
-  return text;
+  return h.hex();
 }
 
 void Simulator::render(std::size_t i, ScanRenderer& renderer, ScanU8& out) const {

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "bfar/core/error.hpp"
+#include "bfar/core/fnv1a.hpp"
 
 namespace bfar::eval {
 namespace {
@@ -119,15 +120,9 @@ std::string fingerprint_text(const odometry::OdometryConfig& odometry,
 }
 
 std::string fingerprint_of(std::string_view text) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a 64-bit offset basis and prime
-  for (const char c : text) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 0x100000001b3ULL;
-  }
-  static const char digits[] = "0123456789abcdef";
-  std::string hex(16, '0');
-  for (int i = 15; i >= 0; --i, h >>= 4) hex[static_cast<std::size_t>(i)] = digits[h & 0xf];
-  return hex;
+  Fnv1a h;
+  h.add(text);
+  return h.hex();
 }
 
 }  // namespace bfar::eval

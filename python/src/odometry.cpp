@@ -44,8 +44,8 @@ odometry::OdometryConfig make_config(const std::string& preset, const std::strin
   odometry::PresetOverrides overrides{o.grid_resolution_m, o.resample_factor,
                                       o.keyframe_resample_factor, o.window_size, std::nullopt};
   if (o.cost) overrides.cost = odometry::parse_cost(*o.cost, "cost");
-  odometry::apply(overrides, config);
-  odometry::validate(config);
+  odometry::apply(overrides, config);  // validates the surface, registration and keyframes
+  odometry::validate(config.features);
   return config;
 }
 

@@ -52,6 +52,13 @@ class CliOdometry : public ::testing::Test {
   static fs::path sequence() { return sequence_; }
   static inline fs::path sequence_;
   static fs::path out(const std::string& name) { return scratch_root() / name; }
+  // The JSON run of `bfar odometry SEQ --frames 8 --threads 1 --json` + extra
+  // (null, with a failure, when the command fails).
+  static nlohmann::json short_run(const std::string& extra) {
+    const Result r = bfar("odometry " + sequence().string() + " --frames 8 --threads 1 --json" + extra);
+    EXPECT_EQ(r.status, 0) << r.err;
+    return r.status == 0 ? nlohmann::json::parse(r.out)["runs"][0] : nlohmann::json();
+  }
 };
 
 TEST_F(CliOdometry, WritesTrajectoriesAndMetricsAndPrintsJson) {
@@ -140,14 +147,9 @@ TEST_F(CliOdometry, DetectorOptionsReplaceThePresetsDetector) {
 // --grid-res, --resample, --keyframes and --cost replace the preset's r, f,
 // s and cost (and only those), as the JSON's odometry_config says.
 TEST_F(CliOdometry, PresetOverridesReachTheRun) {
-  const auto run = [&](const std::string& extra) {
-    const Result r = bfar("odometry " + sequence().string() + " --frames 8 --threads 1 --json" + extra);
-    EXPECT_EQ(r.status, 0) << r.err;
-    return r.status == 0 ? nlohmann::json::parse(r.out)["runs"][0] : nlohmann::json();
-  };
-  const auto preset = run(""), denser = run(" --resample 2"),
-             other = run(" --grid-res 2.5 --keyframes 2 --cost p2l"),
-             keyframes = run(" --keyframe-resample 3");
+  const auto preset = short_run(""), denser = short_run(" --resample 2"),
+             other = short_run(" --grid-res 2.5 --keyframes 2 --cost p2l"),
+             keyframes = short_run(" --keyframe-resample 3");
   const auto config = [](const nlohmann::json& j) { return j["odometry_config"].get<std::string>(); };
   EXPECT_NE(config(preset).find("r=3 f=1 s=4 cost=p2p"), std::string::npos) << config(preset);
   EXPECT_NE(config(denser).find("r=3 f=2 s=4 cost=p2p"), std::string::npos) << config(denser);
@@ -170,9 +172,8 @@ TEST_F(CliOdometry, PresetOverridesReachTheRun) {
 // estimated motion.
 TEST_F(CliOdometry, ResolutionReplacesThePresetsBinSize) {
   const auto rpe_pct = [&](const std::string& extra) {
-    const Result r = bfar("odometry " + sequence().string() + " --frames 8 --threads 1 --json" + extra);
-    EXPECT_EQ(r.status, 0) << r.err;
-    return r.status == 0 ? nlohmann::json::parse(r.out)["runs"][0]["rpe"]["trans_mean_pct"].get<double>() : -1.0;
+    const nlohmann::json run = short_run(extra);
+    return run.is_null() ? -1.0 : run["rpe"]["trans_mean_pct"].get<double>();
   };
   const double preset = rpe_pct(""), same = rpe_pct(" --format oxford --resolution 0.0438"),
                half = rpe_pct(" --resolution 0.0219");

@@ -84,17 +84,28 @@ TEST(OdometryConfig, UnknownPresetOrDatasetIsAConfigError) {
   }
 }
 
+// `body` throws a ConfigError naming `field` and `value`; returns its
+// message ("" when it threw none, a failure).
+std::string expect_config_error(const std::function<void()>& body, const std::string& field,
+                                const std::string& value) {
+  try {
+    body();
+    ADD_FAILURE() << "no error for " << field << " = " << value;
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), field);
+    EXPECT_EQ(e.value(), value);
+    return e.what();
+  }
+  return "";
+}
+
 void expect_invalid(const std::function<void(OdometryConfig&)>& change, const std::string& field,
                     const std::string& value) {
   OdometryConfig c;
   change(c);
-  try {
-    validate(c);
-    ADD_FAILURE() << "no error for " << field;
-  } catch (const ConfigError& e) {
-    EXPECT_EQ(e.field(), field);
-    EXPECT_EQ(e.value(), value);
-    EXPECT_NE(std::string(e.what()).find(field), std::string::npos);
+  const std::string what = expect_config_error([&] { validate(c); }, field, value);
+  if (!what.empty()) {
+    EXPECT_NE(what.find(field), std::string::npos);
   }
 }
 
@@ -180,13 +191,7 @@ TEST(OdometryConfig, InvalidOverridesNameTheFieldAndLeaveTheConfig) {
                                  const std::string& value) {
     OdometryConfig c = preset("cfear3");
     const std::string before = describe(c);
-    try {
-      apply(o, c);
-      ADD_FAILURE() << field << " = " << value << " accepted";
-    } catch (const ConfigError& e) {
-      EXPECT_EQ(e.field(), field);
-      EXPECT_EQ(e.value(), value);
-    }
+    expect_config_error([&] { apply(o, c); }, field, value);
     EXPECT_EQ(describe(c), before);
   };
   PresetOverrides f;
